@@ -1,0 +1,1 @@
+"""The ``sgm`` command line: thin click commands over :mod:`sass` and :mod:`sgm`."""

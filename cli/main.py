@@ -1,0 +1,64 @@
+"""Entry point of the ``sgm`` command: the group, its version and its error handling.
+
+Library errors become one clear message on stderr and exit code 2, never a traceback.
+"""
+
+from __future__ import annotations
+
+import sys
+from importlib.metadata import PackageNotFoundError, version
+
+import click
+
+from sass.errors import SassError, WorkbookError
+
+try:
+    from sgm.errors import SgmError
+except ImportError:  # pragma: no cover - sgm is part of the same distribution
+    SgmError = SassError
+
+try:
+    __version__ = version("strength-guided-motion")
+except PackageNotFoundError:  # a checkout without an install
+    __version__ = "0+unknown"
+
+
+class SgmGroup(click.Group):
+    """A group whose commands report library errors as one message and exit 2."""
+
+    def invoke(self, ctx: click.Context):
+        try:
+            return super().invoke(ctx)
+        except WorkbookError as exc:
+            for p in exc.problems:
+                click.echo(str(p), err=True)
+            ctx.exit(2)
+        except (SassError, SgmError, ValueError, OSError) as exc:
+            if isinstance(exc, click.ClickException):
+                raise
+            click.echo(f"Error: {exc}", err=True)
+            ctx.exit(2)
+
+
+@click.group(cls=SgmGroup, context_settings={"help_option_names": ["-h", "--help"]})
+@click.version_option(__version__, prog_name="sgm")
+def main() -> None:
+    """Strength Guided Motion: strength database, motion planner and reports."""
+
+
+def _register() -> None:
+    from . import sass_cmds
+
+    main.add_command(sass_cmds.sass)
+    try:
+        from . import body_cmds
+    except ImportError:
+        return
+    for cmd in body_cmds.COMMANDS:
+        main.add_command(cmd)
+
+
+_register()
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

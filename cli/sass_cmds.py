@@ -1,0 +1,147 @@
+"""``sgm sass``: validate, query, show and plot the strength database; copy a template."""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import warnings
+from pathlib import Path
+
+import click
+import numpy as np
+
+from sass.agent import agent_from_spec
+from sass.database import load_database, workbook_paths
+from sass.errors import RangeWarning
+from sass.report import figure2_rows, paper1990_rows, render_table, write_csv
+from sass.schema import WORKBOOKS
+
+from .params import CliError, data_option, database, parse_posture, posture_vector
+
+
+@click.group()
+def sass() -> None:
+    """The strength and anthropometry database (SASS)."""
+
+
+@sass.command()
+@click.argument("workbooks", nargs=-1, type=click.Path(dir_okay=False, path_type=Path))
+@data_option
+def validate(workbooks: tuple[Path, ...], data_dir: Path | None) -> None:
+    """Check WORKBOOKS (default: every workbook of --data) and print OK or each problem.
+
+    A named workbook replaces the file of the same name in the data folder; the four are
+    always checked together, since they refer to each other.
+    """
+    db = load_database(data_dir, files=workbooks)
+    counts = ", ".join(f"{v} {k}" for k, v in db.counts.items())
+    click.echo(f"OK: {counts} ({db.folder})")
+
+
+@sass.command()
+@click.option("--agent", "spec", required=True, help="Agent spec, e.g. female:5 or M50.")
+@click.option("--dof", required=True, help="DOF, e.g. elbow.")
+@click.option("--direction", required=True, help="Muscle group direction, e.g. flexion.")
+@click.option("--posture", default="", help='Angles in degrees, e.g. "knee=60,hip=30".')
+@click.option("--velocity", type=float, default=None,
+              help="Joint velocity of --dof [deg/s], + = the DOF's positive direction.")
+@click.option("--side", type=click.Choice(["right", "left"]), default="right", show_default=True)
+@click.option("--json", "as_json", is_flag=True, help="Print JSON.")
+@data_option
+def query(spec, dof, direction, posture, velocity, side, as_json, data_dir) -> None:
+    """Maximum torque of one muscle group of an agent at a posture."""
+    db = database(data_dir)
+    agent = agent_from_spec(spec, db)
+    db.group(dof, direction)
+    pose = parse_posture(posture, db)
+    q = posture_vector(pose, db.dofs)
+    qdot = None
+    if velocity is not None:
+        qdot = np.zeros_like(q)
+        qdot[db.dof_index(dof)] = math.radians(velocity)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", RangeWarning)
+        s = agent.strength(dof, direction, q, qdot, side=side)
+    out = {
+        "tau_max_Nm": round(float(s.tau_max), 4),
+        "mean_Nm": round(float(s.mean), 4),
+        "sd_Nm": round(float(s.sd), 4),
+        "dof": dof,
+        "direction": direction,
+        "posture_deg": {d: pose.get(d, 0.0) for d in db.dofs},
+        "agent": agent.describe(),
+    }
+    if as_json:
+        click.echo(json.dumps(out, indent=2))
+    else:
+        click.echo(f"{agent.describe()['name']}: {dof} {direction} tau_max = "
+                   f"{out['tau_max_Nm']:.2f} N·m (population mean {out['mean_Nm']:.2f}, "
+                   f"SD {out['sd_Nm']:.2f})")
+    for w in caught:
+        click.echo(f"warning: {w.message}", err=True)
+
+
+@sass.command()
+@click.option("--agent", "spec", default=None, help="Agent spec, e.g. F50 or male:95.")
+@click.option("--dataset", type=click.Choice(["paper1990"]), default=None,
+              help="Show a published dataset instead (paper1990: Figure 2 of Lee et al. 1990).")
+@click.option("--posture", default="", help='Angles in degrees, e.g. "shoulder=45,elbow=90".')
+@click.option("--csv", "as_csv", is_flag=True, help="Print CSV instead of a table.")
+@data_option
+def show(spec, dataset, posture, as_csv, data_dir) -> None:
+    """A Figure-2-like page: every muscle group's strength at a posture."""
+    db = database(data_dir)
+    if (spec is None) == (dataset is None):
+        raise click.UsageError("give exactly one of --agent or --dataset")
+    if dataset:
+        title, rows = "Lee et al. 1990, Figure 2 (right upper limb, 50th percentile)", \
+            paper1990_rows(db)
+    else:
+        agent = agent_from_spec(spec, db)
+        pose = parse_posture(posture, db)
+        title, rows = figure2_rows(agent, posture_vector(pose, db.dofs))
+    if as_csv:
+        write_csv(rows, click.get_text_stream("stdout"))
+    else:
+        click.echo(render_table(title, rows))
+
+
+@sass.command()
+@click.option("--agent", "spec", required=True, help="Agent spec, e.g. M50.")
+@click.option("--dof", required=True, help="DOF to plot, e.g. knee.")
+@click.option("--posture", default="", help="Angles of the other DOFs [deg].")
+@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
+              help="PNG (or PDF/SVG) file to write.")
+@data_option
+def curves(spec, dof, posture, output, data_dir) -> None:
+    """A Figure-1-like plot of both directions of DOF over its range of motion."""
+    from sass.plots import strength_curves
+
+    db = database(data_dir)
+    agent = agent_from_spec(spec, db)
+    db.dof_index(dof)
+    pose = parse_posture(posture, db)
+    path = strength_curves(agent, dof, posture_vector(pose, db.dofs), output)
+    click.echo(f"wrote {path}")
+
+
+@sass.command()
+@click.argument("directory", type=click.Path(file_okay=False, path_type=Path))
+@click.option("--force", is_flag=True, help="Overwrite workbooks already in DIRECTORY.")
+@data_option
+def template(directory: Path, force: bool, data_dir: Path | None) -> None:
+    """Write an editable copy of the workbooks (of --data, or the shipped ones) to DIRECTORY."""
+    sources = workbook_paths(data_dir)
+    clash = [n for n in WORKBOOKS if (directory / n).exists()]
+    if clash and not force:
+        raise CliError(f"{directory} already has {', '.join(clash)}; use --force "
+                                   "to overwrite")
+    directory.mkdir(parents=True, exist_ok=True)
+    for name, src in sources.items():
+        tmp = directory / f".{name}.tmp"
+        shutil.copyfile(src, tmp)
+        tmp.replace(directory / name)
+    db = load_database(directory)
+    click.echo(f"wrote {len(sources)} workbooks to {directory} (valid: {db.counts['curves']} "
+               "curves); edit them and pass --data to any command")

@@ -1,0 +1,439 @@
+"""Agents and populations: who is lifting, and how strong they are in a posture.
+
+An :class:`Agent` is a population first: every scaling parameter (sex, percentiles, age group,
+handedness, fatigue, multipliers) is an array over the leading batch axis, and a single person
+is a population of shape ``()``. One :meth:`Agent.tau_max` call evaluates every member, each in
+its own posture, with no Python loop over members.
+
+What the percentiles scale
+--------------------------
+``stature_pct`` sets stature and body mass (each its sex's mean + z·SD, ANSUR II), hence every
+segment length, mass and inertia, and the m·g·h factor of the parametric strength curves.
+``strength_pct`` sets the normalised strength: c1 + z·SD(c1) for curves and τ + z·SD for grid
+tables. ``percentile`` sets both. Grid tables are absolute torques and do not scale with body
+size.
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass, replace
+from statistics import NormalDist
+
+import numpy as np
+
+from .database import COMBOS, Curve, Database, Grid, MuscleGroup, load_database
+from .errors import AgentSpecError, RangeWarning, UnknownNameError
+from .schema import AGE_GROUPS, HANDS, SEXES
+from .strength import G, curve_shape, grid_eval, passive_moment, velocity_factor
+
+_NORMAL = NormalDist()
+SEX_WORDS = {"m": "M", "male": "M", "man": "M", "f": "F", "female": "F", "woman": "F"}
+# Left-handedness, ANSUR II writing hand (men 466 of 4082, women 190 of 1986; "either" excluded).
+LEFT_HANDED = {"M": 466 / (3577 + 466), "F": 190 / (1773 + 190)}
+
+
+def z_score(percentile) -> np.ndarray:
+    """Standard-normal quantile of a percentile in (0, 100)."""
+    p = np.asarray(percentile, dtype=float)
+    if np.any((p <= 0) | (p >= 100)):
+        bad = p[(p <= 0) | (p >= 100)].ravel()[0]
+        raise AgentSpecError(f"percentile {bad:g} is outside (0, 100)")
+    return np.vectorize(lambda x: _NORMAL.inv_cdf(x / 100.0), otypes=[float])(p)
+
+
+@dataclass(frozen=True)
+class Strength:
+    """Result of a strength query, each array of the broadcast batch shape.
+
+    Attributes
+    ----------
+    tau_max
+        The agent's maximum torque of the muscle group [N·m], ≥ 0.
+    mean, sd
+        Mean and SD of the agent's sex and age group at the same posture and velocity [N·m].
+    clamped
+        True where an angle lay outside a table's range (or the range of motion) and was
+        clamped to its edge.
+    """
+
+    tau_max: np.ndarray
+    mean: np.ndarray
+    sd: np.ndarray
+    clamped: np.ndarray
+
+    def percent_capable(self, required) -> np.ndarray:
+        """Share of the population [%] whose strength exceeds ``|required|`` [N·m]."""
+        return percent_capable(required, self.mean, self.sd)
+
+
+def percent_capable(required, mean, sd) -> np.ndarray:
+    """Percent of a normal population (mean, sd [N·m]) stronger than ``|required|``, as 3DSSPP."""
+    req = np.abs(np.asarray(required, dtype=float))
+    sd = np.asarray(sd, dtype=float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        z = (req - mean) / sd
+    from scipy.special import ndtr
+
+    pc = 100.0 * (1.0 - ndtr(z))
+    return np.where(sd > 0, pc, np.where(req < mean, 100.0, 0.0))
+
+
+@dataclass(frozen=True, eq=False)
+class Agent:
+    """One person or a population (arrays over the leading batch axes).
+
+    Build one with :func:`agent_from_spec`, :func:`make_agent`, :meth:`Database.agent` or
+    :func:`sample_population`; stack several with :func:`stack`.
+    """
+
+    db: Database
+    name: np.ndarray  # str
+    sex: np.ndarray  # "M" / "F"
+    stature_z: np.ndarray
+    strength_z: np.ndarray
+    age_group: np.ndarray
+    hand: np.ndarray
+    residual: np.ndarray  # (..., n_groups) remaining capacity in [0, 1]
+    multiplier: np.ndarray  # (..., n_groups)
+
+    # -- shape ----------------------------------------------------------------------------
+    @property
+    def shape(self) -> tuple[int, ...]:
+        return self.sex.shape
+
+    def __len__(self) -> int:
+        return self.shape[0] if self.shape else 1
+
+    def __getitem__(self, index) -> Agent:
+        return replace(
+            self,
+            **{f: getattr(self, f)[index] for f in ("name", "sex", "stature_z", "strength_z",
+                                                     "age_group", "hand")},
+            residual=self.residual[index], multiplier=self.multiplier[index],
+        )
+
+    # -- anthropometry ---------------------------------------------------------------------
+    def _body(self, what: str, z) -> np.ndarray:
+        mean = np.where(self.sex == "F", self.db.body["F"][f"{what}_mean"],
+                        self.db.body["M"][f"{what}_mean"])
+        sd = np.where(self.sex == "F", self.db.body["F"][f"{what}_sd"],
+                      self.db.body["M"][f"{what}_sd"])
+        return mean + z * sd
+
+    @property
+    def stature_m(self) -> np.ndarray:
+        """Stature [m]: the sex's ANSUR II mean + z·SD."""
+        return self._body("stature", self.stature_z)
+
+    @property
+    def mass_kg(self) -> np.ndarray:
+        """Body mass [kg]: the sex's ANSUR II mean + z·SD."""
+        return self._body("mass", self.stature_z)
+
+    @property
+    def stature_percentile(self) -> np.ndarray:
+        return 100.0 * _ndtr(self.stature_z)
+
+    @property
+    def strength_percentile(self) -> np.ndarray:
+        return 100.0 * _ndtr(self.strength_z)
+
+    # -- state ----------------------------------------------------------------------------
+    def with_fatigue(self, residual) -> Agent:
+        """A copy whose residual capacity per muscle group is ``residual`` (..., n_groups)."""
+        r = np.broadcast_to(np.asarray(residual, dtype=float),
+                            (*self.shape, len(self.db.groups))).copy()
+        if np.any((r < 0) | (r > 1)):
+            raise ValueError("residual capacity must lie in [0, 1]")
+        return replace(self, residual=r)
+
+    def describe(self, i=()) -> dict:
+        """Plain-data summary of one member (the JSON ``agent`` object of the CLI)."""
+        member = self[i] if self.shape else self
+        return {
+            "name": str(member.name),
+            "sex": str(member.sex),
+            "percentile": round(float(member.strength_percentile), 3),
+            "stature_percentile": round(float(member.stature_percentile), 3),
+            "age": str(member.age_group),
+            "hand": str(member.hand),
+            "stature_m": round(float(member.stature_m), 4),
+            "mass_kg": round(float(member.mass_kg), 3),
+        }
+
+    # -- strength -------------------------------------------------------------------------
+    def strength(self, dof: str, direction: str, q, qdot=None, *, side: str = "right",
+                 dofs: tuple[str, ...] | None = None, warn: bool = True) -> Strength:
+        """Strength of one muscle group in posture ``q``.
+
+        Parameters
+        ----------
+        dof, direction
+            The muscle group, e.g. ``("elbow", "flexion")``.
+        q
+            Joint angles [rad], shape (..., n_dof), in the order of ``dofs`` (default: the
+            database's DOFs). The leading axes broadcast against the agent's shape.
+        qdot
+            Joint velocities [rad/s], same shape, or None for isometric strength.
+        side
+            ``"right"`` or ``"left"``: which limb, for handedness.
+        warn
+            Issue a :class:`RangeWarning` when an angle is clamped.
+        """
+        db = self.db
+        g = db.group(dof, direction)
+        gi = db.group_index(g)
+        dofs = tuple(dofs) if dofs is not None else db.dofs
+        col = {d: i for i, d in enumerate(dofs)}
+        q = np.asarray(q, dtype=float)
+        if q.shape[-1:] != (len(dofs),):
+            raise ValueError(f"q has shape {q.shape}; expected (..., {len(dofs)}) for {dofs}")
+        if dof not in col:
+            raise UnknownNameError("DOF of q", dof, dofs)
+        shape = np.broadcast_shapes(q.shape[:-1], self.shape)
+
+        def angle(d):
+            return np.broadcast_to(q[..., col[d]], shape) if d in col else np.zeros(shape)
+
+        lo, hi = db.rom[dof]
+        theta = angle(dof)
+        clamped = (theta < lo) | (theta > hi)
+        theta = np.clip(theta, lo, hi)
+        omega = 0.0 if qdot is None else g.sign * np.asarray(qdot, float)[..., col[dof]]
+
+        sex = np.broadcast_to(self.sex, shape)
+        age = np.broadcast_to(self.age_group, shape)
+        mgh = np.broadcast_to(self.mass_kg * G * self.stature_m, shape)
+        mgh50 = np.where(sex == "F", db.body["F"]["mass_mean"] * db.body["F"]["stature_mean"],
+                         db.body["M"]["mass_mean"] * db.body["M"]["stature_mean"]) * G
+        z = np.broadcast_to(self.strength_z, shape)
+        mean = np.zeros(shape)
+        sd = np.zeros(shape)
+        fv = np.ones(shape)
+        for s, a in COMBOS:
+            mask = (sex == s) & (age == a)
+            if not mask.any():
+                continue
+            res = db.resolved[(g.name, s, a)]
+            m = res.model
+            if isinstance(m, Curve):
+                shp = curve_shape(theta, m.c2, m.c3, m.shape == "gaussian")
+                mu, sig = m.c1 * shp, m.c1_sd * shp  # per unit m·g·h
+            else:
+                mu, c = grid_eval(m.own, m.nb, m.tau, theta, angle(m.neighbour) if m.neighbour
+                                  else 0.0)
+                sig, _ = grid_eval(m.own, m.nb, m.sd, theta, angle(m.neighbour) if m.neighbour
+                                   else 0.0)
+                clamped = clamped | (c & mask)
+            mean = np.where(mask, res.factor * mu, mean)
+            sd = np.where(mask, res.factor * sig, sd)
+            if res.velocity is not None and qdot is not None:
+                v = res.velocity
+                fv = np.where(mask, velocity_factor(omega, v.c4, v.c5, v.c6), fv)
+        posture = fv * self._neighbour_factor(g, angle, shape, clamped_out := [clamped])
+        clamped = clamped_out[0]
+        posture = posture * self._hand_factor(g, side, shape)
+        if g.model == "curve":
+            own_scale, pop_scale = mgh, mgh50
+        else:
+            own_scale = pop_scale = 1.0
+        person = np.maximum(mean + z * sd, 1e-3 * mean)  # a percentile never makes strength < 0
+        capacity = np.broadcast_to(self.residual[..., gi] * self.multiplier[..., gi], shape)
+        if warn and np.any(clamped):
+            warnings.warn(f"{g.name}: an angle outside the table's range was clamped to its "
+                          "edge", RangeWarning, stacklevel=2)
+        return Strength(
+            tau_max=person * own_scale * posture * capacity,
+            mean=mean * pop_scale * posture,
+            sd=sd * pop_scale * posture,
+            clamped=np.asarray(clamped),
+        )
+
+    def tau_max(self, dof: str, direction: str, q, qdot=None, **kw) -> np.ndarray:
+        """Maximum torque [N·m] of a muscle group in posture ``q``; see :meth:`strength`."""
+        return self.strength(dof, direction, q, qdot, **kw).tau_max
+
+    def passive_torque(self, dof: str, q, *, dofs: tuple[str, ...] | None = None) -> np.ndarray:
+        """Passive elastic moment [N·m] at ``dof`` (Riener & Edrich 1999), 0 where none."""
+        dofs = tuple(dofs) if dofs is not None else self.db.dofs
+        q = np.asarray(q, dtype=float)
+        terms = self.db.passive.get(dof)
+        if not terms:
+            return np.zeros(q.shape[:-1])
+        angles = {d: q[..., dofs.index(d)] if d in dofs else 0.0 for d in ("ankle", "knee", "hip")}
+        return np.broadcast_to(passive_moment(terms, angles), q.shape[:-1])
+
+    def _neighbour_factor(self, g: MuscleGroup, angle, shape, clamped) -> np.ndarray:
+        from .interp import pchip
+
+        f = np.ones(shape)
+        for factor in self.db.neighbours.get(g.name, ()):
+            v, c = pchip(factor.angle, factor.factor, angle(factor.neighbour))
+            f = f * v
+            clamped[0] = clamped[0] | c
+        return f
+
+    def _hand_factor(self, g: MuscleGroup, side: str, shape) -> np.ndarray:
+        if side not in HANDS:
+            raise ValueError(f"side {side!r}; expected one of {', '.join(HANDS)}")
+        if not g.lateral:
+            return np.ones(shape)
+        k = 0 if side == "right" else 1
+        right = self.db.handedness.get((g.name, "right"), (1.0, 1.0))[k]
+        left = self.db.handedness.get((g.name, "left"), (1.0, 1.0))[k]
+        return np.broadcast_to(np.where(self.hand == "left", left, right), shape)
+
+
+def _ndtr(z):
+    from scipy.special import ndtr
+
+    return ndtr(z)
+
+
+# -- building agents --------------------------------------------------------------------
+def make_agent(
+    db: Database | None = None,
+    *,
+    sex: str = "M",
+    percentile: float = 50.0,
+    stature_pct: float | None = None,
+    strength_pct: float | None = None,
+    age: str = "18-25",
+    hand: str = "right",
+    fatigue: float = 0.0,
+    multipliers: dict[str, float] | None = None,
+    name: str | None = None,
+) -> Agent:
+    """One agent from keyword parameters; see the module docstring for what each scales."""
+    db = db or load_database()
+    sex = SEX_WORDS.get(str(sex).lower(), sex)
+    if sex not in SEXES:
+        raise AgentSpecError(f"sex {sex!r}; expected one of female, male (or F, M)")
+    if age not in AGE_GROUPS:
+        raise AgentSpecError(f"age {age!r}; expected one of {', '.join(AGE_GROUPS)}")
+    if hand not in HANDS:
+        raise AgentSpecError(f"hand {hand!r}; expected one of {', '.join(HANDS)}")
+    if not 0.0 <= fatigue <= 1.0:
+        raise AgentSpecError(f"fatigue {fatigue:g} is outside [0, 1] (the fatigued fraction)")
+    names = [g.name for g in db.groups]
+    mult = np.ones(len(names))
+    for key, v in (multipliers or {}).items():
+        if key not in names:
+            raise AgentSpecError(f"unknown muscle group {key!r}; expected one of "
+                                 f"{', '.join(names)}")
+        if not v > 0:
+            raise AgentSpecError(f"multiplier {key}={v:g} must be greater than 0")
+        mult[names.index(key)] = v
+    zs = z_score(stature_pct if stature_pct is not None else percentile)
+    zf = z_score(strength_pct if strength_pct is not None else percentile)
+    label = name or f"{'female' if sex == 'F' else 'male'}:{percentile:g}"
+    return Agent(db, np.array(label), np.array(sex), zs, zf, np.array(age), np.array(hand),
+                 np.full(len(names), 1.0 - fatigue), mult)
+
+
+SPEC_KEYS = {"age", "hand", "fatigue", "stature_pct", "strength_pct", "name"}
+
+
+def agent_from_spec(spec: str, db: Database | None = None) -> Agent:
+    """An agent from ``SEX:PERCENTILE[,key=value...]`` or ``NAME[,key=value...]``.
+
+    Keys: ``age`` (18-25, 55-65, >65), ``hand`` (right, left), ``fatigue`` (fatigued fraction in
+    [0, 1]), ``stature_pct``, ``strength_pct``, and ``<dof>_<direction>`` for a muscle-group
+    multiplier (``elbow_flexion=1.2``). ``NAME`` is a row of the ``agents`` sheet.
+
+    Examples
+    --------
+    >>> agent_from_spec("male:95,age=55-65,hand=left,fatigue=0.3").describe()["age"]
+    '55-65'
+    """
+    db = db or load_database()
+    head, *pairs = [p.strip() for p in str(spec).split(",")]
+    kw: dict = {}
+    if ":" in head:
+        sex, _, pct = head.partition(":")
+        if sex.lower() not in SEX_WORDS:
+            raise AgentSpecError(f"agent {spec!r}: sex {sex!r}; expected female or male")
+        try:
+            kw.update(sex=SEX_WORDS[sex.lower()], percentile=float(pct))
+        except ValueError:
+            raise AgentSpecError(f"agent {spec!r}: percentile {pct!r} is not a number") from None
+        kw["name"] = head
+    elif head in db.agents:
+        row = db.agents[head]
+        kw.update(sex=row["sex"], percentile=row["percentile"], age=row["age_group"],
+                  hand=row["hand"], fatigue=row["fatigue"], name=head,
+                  multipliers=dict(row["multipliers"]),
+                  stature_pct=row.get("stature_percentile"),
+                  strength_pct=row.get("strength_percentile"))
+    else:
+        raise AgentSpecError(f"agent {spec!r}: expected SEX:PERCENTILE (e.g. female:5) or a "
+                             f"name of the agents sheet ({', '.join(db.agents)})")
+    groups = {g.name for g in db.groups}
+    for pair in pairs:
+        key, eq, value = pair.partition("=")
+        key = key.strip()
+        if not eq:
+            raise AgentSpecError(f"agent {spec!r}: {pair!r} is not key=value")
+        if key in ("age", "hand", "name"):
+            kw[key] = value
+        elif key in ("fatigue", "stature_pct", "strength_pct") or key in groups:
+            try:
+                x = float(value)
+            except ValueError:
+                raise AgentSpecError(f"agent {spec!r}: {key}={value!r} is not a number") from None
+            if key in groups:
+                kw.setdefault("multipliers", {})[key] = x
+            else:
+                kw[key] = x
+        else:
+            raise AgentSpecError(f"agent {spec!r}: unknown key {key!r}; expected one of "
+                                 f"{', '.join(sorted(SPEC_KEYS))} or a muscle group "
+                                 "(e.g. elbow_flexion)")
+    try:
+        return make_agent(db, **kw)
+    except AgentSpecError as exc:
+        raise AgentSpecError(f"agent {spec!r}: {exc}") from None
+
+
+def stack(agents: list[Agent]) -> Agent:
+    """Stack agents of one database into a population of shape (len(agents),)."""
+    if not agents:
+        raise ValueError("stack() needs at least one agent")
+    db = agents[0].db
+    fields = ("name", "sex", "stature_z", "strength_z", "age_group", "hand", "residual",
+              "multiplier")
+    return Agent(db, **{f: np.stack([np.asarray(getattr(a, f)) for a in agents]) for f in fields})
+
+
+def sample_population(
+    n: int,
+    seed: int | None = None,
+    *,
+    sexes: tuple[str, ...] = SEXES,
+    ages: tuple[str, ...] = ("18-25",),
+    db: Database | None = None,
+) -> Agent:
+    """Draw ``n`` agents from the population distributions.
+
+    Sex and age group are drawn uniformly from ``sexes`` and ``ages``; stature and strength
+    z-scores independently from N(0, 1); handedness with the ANSUR II left-handed share of each
+    sex (11.5 % of men, 9.7 % of women).
+    """
+    db = db or load_database()
+    rng = np.random.default_rng(seed)
+    sexes = tuple(SEX_WORDS.get(s.lower(), s) for s in sexes)
+    for s in sexes:
+        if s not in SEXES:
+            raise AgentSpecError(f"sex {s!r}; expected one of {', '.join(SEXES)}")
+    for a in ages:
+        if a not in AGE_GROUPS:
+            raise AgentSpecError(f"age {a!r}; expected one of {', '.join(AGE_GROUPS)}")
+    sex = rng.choice(np.array(sexes), n)
+    left = rng.random(n) < np.where(sex == "F", LEFT_HANDED["F"], LEFT_HANDED["M"])
+    k = len(db.groups)
+    return Agent(
+        db, np.array([f"sample{i}" for i in range(n)]), sex, rng.standard_normal(n),
+        rng.standard_normal(n), rng.choice(np.array(ages), n), np.where(left, "left", "right"),
+        np.ones((n, k)), np.ones((n, k)),
+    )

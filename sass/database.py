@@ -1,0 +1,565 @@
+"""The strength and anthropometry database: four workbooks, validated together.
+
+:func:`load_database` reads ``strength.xlsx``, ``anthropometry.xlsx``, ``fatigue.xlsx`` and
+``agents.xlsx`` from one folder, checks every cell and every cross-reference, and returns a
+frozen :class:`Database`. Parsing is lazy (on first use) and cached by path, modification time
+and size, so an edited workbook is re-read and an unchanged one is not. Nothing is ever written.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections import defaultdict
+from dataclasses import dataclass, field
+from functools import lru_cache
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .errors import Problem, UnknownNameError, WorkbookError
+from .paths import default_data_dir
+from .schema import AGE_GROUPS, SEXES, WORKBOOKS
+from .workbook import Table, read_workbook
+
+COMBOS = tuple((s, a) for s in SEXES for a in AGE_GROUPS)  # every (sex, age group) an agent has
+
+
+@dataclass(frozen=True)
+class MuscleGroup:
+    """One of the two muscle groups of a DOF.
+
+    ``sign`` is the sign of the joint torque the group produces in the DOF's convention.
+    """
+
+    dof: str
+    direction: str
+    sign: int
+    fatigue_region: str
+    model: str
+    lateral: bool
+
+    @property
+    def name(self) -> str:
+        return f"{self.dof}_{self.direction}"
+
+
+@dataclass(frozen=True)
+class Curve:
+    """Parameters of one parametric strength curve (SI units; c1 in units of m·g·h)."""
+
+    shape: str
+    c1: float
+    c1_sd: float
+    c2: float
+    c3: float
+    c4: float
+    c5: float
+    c6: float
+
+
+@dataclass(frozen=True)
+class Grid:
+    """A grid table: tau [N·m] and its SD at own-angle × neighbour-angle points [rad]."""
+
+    name: str
+    neighbour: str | None
+    own: np.ndarray  # (k,)
+    nb: np.ndarray  # (m,), a single 0 when there is no neighbour
+    tau: np.ndarray  # (m, k)
+    sd: np.ndarray  # (m, k)
+
+
+@dataclass(frozen=True)
+class Factor:
+    """A neighbour-angle factor on a group's strength, interpolated by PCHIP."""
+
+    neighbour: str
+    angle: np.ndarray
+    factor: np.ndarray
+
+
+@dataclass(frozen=True)
+class Resolved:
+    """The table that serves one (group, sex, age group), times the factor that adapts it."""
+
+    model: Curve | Grid
+    factor: float
+    velocity: Curve | None  # supplies f_v for a grid model, when a curve row exists
+
+
+@dataclass(frozen=True)
+class Database:
+    """A validated strength and anthropometry database (values in SI units)."""
+
+    folder: Path
+    files: dict[str, Path]
+    dofs: tuple[str, ...]
+    positive_motion: dict[str, str]
+    groups: tuple[MuscleGroup, ...]
+    resolved: dict[tuple[str, str, str], Resolved]  # (group name, sex, age group)
+    neighbours: dict[str, tuple[Factor, ...]]
+    handedness: dict[tuple[str, str], tuple[float, float]]  # (group, hand) -> (right, left)
+    passive: dict[str, tuple[dict[str, Any], ...]]
+    paper1990: tuple[dict[str, Any], ...]
+    body: dict[str, dict[str, float]]  # sex -> stature/mass mean, sd, p5, p50, p95 [m, kg]
+    segment_lengths: dict[tuple[str, str], float]
+    segment_inertia: dict[tuple[str, str], dict[str, Any]]
+    rom: dict[str, tuple[float, float]]
+    fatigue: dict[tuple[str, str], tuple[float, float, float]]  # (region, sex) -> F, R, r
+    endurance: dict[str, tuple[float, float, float]]
+    agents: dict[str, dict[str, Any]]
+    counts: dict[str, int] = field(default_factory=dict)
+
+    # -- lookups -------------------------------------------------------------------------
+    def group(self, dof: str, direction: str) -> MuscleGroup:
+        """The muscle group of ``dof`` that moves it in ``direction``."""
+        if dof not in self.dofs:
+            raise UnknownNameError("DOF", dof, self.dofs)
+        for g in self.groups:
+            if g.dof == dof and g.direction == direction:
+                return g
+        raise UnknownNameError(
+            f"direction of {dof}", direction, [g.direction for g in self.groups if g.dof == dof]
+        )
+
+    def group_for_torque(self, dof: str, torque: float) -> MuscleGroup:
+        """The group that must act to produce a joint torque of this sign."""
+        sign = 1 if torque >= 0 else -1
+        return next(g for g in self.groups if g.dof == dof and g.sign == sign)
+
+    def group_index(self, group: MuscleGroup) -> int:
+        return self.groups.index(group)
+
+    def dof_index(self, dof: str) -> int:
+        if dof not in self.dofs:
+            raise UnknownNameError("DOF", dof, self.dofs)
+        return self.dofs.index(dof)
+
+    def fatigue_params(self, group: MuscleGroup, sex: str) -> tuple[float, float, float]:
+        """(F [1/s], R [1/s], r) of the 3CC-r model for a group and sex."""
+        key = (group.fatigue_region, sex)
+        return self.fatigue.get(key) or self.fatigue[(group.fatigue_region, "any")]
+
+    def agent(self, spec: str | None = None, **kw):
+        """An :class:`~sass.agent.Agent` from a spec string or keywords (see there)."""
+        from .agent import agent_from_spec, make_agent
+
+        return agent_from_spec(spec, self) if spec is not None else make_agent(self, **kw)
+
+
+# -- loading --------------------------------------------------------------------------------
+def workbook_paths(folder: str | Path | None = None, overrides=()) -> dict[str, Path]:
+    """The four workbook paths of a data folder, with single files overriding by name."""
+    folder = Path(folder) if folder is not None else default_data_dir()
+    paths = {name: folder / name for name in WORKBOOKS}
+    for p in overrides:
+        p = Path(p)
+        if p.name not in WORKBOOKS:
+            raise WorkbookError(
+                [Problem(p.name, "", "", f"not a database workbook; expected one of "
+                         f"{', '.join(WORKBOOKS)}")]
+            )
+        paths[p.name] = p
+    return paths
+
+
+def _stamp(paths: dict[str, Path]) -> tuple:
+    out = []
+    for name, p in sorted(paths.items()):
+        try:
+            st = os.stat(p)
+            out.append((name, str(p.resolve()), st.st_mtime_ns, st.st_size))
+        except OSError:
+            out.append((name, str(p), None, None))
+    return tuple(out)
+
+
+def load_database(path: str | Path | None = None, *, files=()) -> Database:
+    """Load and validate the database in folder ``path`` (default: the shipped data).
+
+    Parameters
+    ----------
+    path
+        A folder holding the four workbooks, e.g. one written by ``sgm sass template``.
+    files
+        Single workbook files that replace the folder's file of the same name.
+
+    Raises
+    ------
+    WorkbookError
+        With every problem found, each addressed as ``file!sheet!cell``.
+    """
+    paths = workbook_paths(path, files)
+    return _load_cached(_stamp(paths))
+
+
+@lru_cache(maxsize=16)
+def _load_cached(stamp: tuple) -> Database:
+    paths = {name: Path(p) for name, p, *_ in stamp}
+    return build_database(paths)
+
+
+def build_database(paths: dict[str, Path]) -> Database:
+    problems: list[Problem] = []
+    tables = {name: read_workbook(p, WORKBOOKS[name], problems) for name, p in paths.items()}
+    if problems:  # structure first: cross-checks on broken sheets would only add noise
+        raise WorkbookError(problems)
+    b = _Builder(tables, problems)
+    db = b.build(paths)
+    if problems:
+        raise WorkbookError(problems)
+    return db
+
+
+class _Builder:
+    """Turns validated tables into a :class:`Database`, adding cross-reference problems."""
+
+    def __init__(self, tables: dict[str, dict[str, Table]], problems: list[Problem]):
+        self.t = tables
+        self.problems = problems
+        self.sources = {
+            name: {r["key"] for r in sheets["sources"].rows} for name, sheets in tables.items()
+        }
+
+    def bad(self, table: Table, i: int, column: str, message: str) -> None:
+        self.problems.append(table.problem(i, column, message))
+
+    def rows(self, book: str, sheet: str):
+        """Rows of a sheet, after checking each row's source key."""
+        table = self.t[book][sheet]
+        for i, row in enumerate(table.rows):
+            if "source" in row and row["source"] not in self.sources[book]:
+                self.bad(table, i, "source", f"unknown source key {row['source']!r}; expected "
+                         f"a key of the sources sheet ({', '.join(sorted(self.sources[book]))})")
+            yield table, i, row
+
+    def group_of(self, table, i, row) -> str | None:
+        key = f"{row['dof']}_{row['direction']}"
+        if row["dof"] not in self.dofs:
+            self.bad(table, i, "dof", f"unknown DOF {row['dof']!r}; expected one of "
+                     f"{', '.join(self.dofs)}")
+            return None
+        if key not in self.group_names:
+            known = [g.direction for g in self.groups if g.dof == row["dof"]]
+            self.bad(table, i, "direction", f"unknown muscle group {row['direction']!r} of "
+                     f"{row['dof']}; expected one of {', '.join(known)}")
+            return None
+        return key
+
+    def build(self, paths: dict[str, Path]) -> Database:
+        S = "strength.xlsx"
+        dofs, motion = [], {}
+        for table, i, r in self.rows(S, "dofs"):
+            if r["dof"] in motion:
+                self.bad(table, i, "dof", f"DOF {r['dof']!r} is listed twice")
+                continue
+            dofs.append(r["dof"])
+            motion[r["dof"]] = r["positive_motion"]
+        self.dofs = tuple(dofs)
+        groups, by_dof = [], defaultdict(list)
+        for table, i, r in self.rows(S, "muscle_groups"):
+            if r["dof"] not in motion:
+                self.bad(table, i, "dof", f"unknown DOF {r['dof']!r}; expected one of "
+                         f"{', '.join(dofs)}")
+                continue
+            g = MuscleGroup(r["dof"], r["direction"], 1 if r["torque_sign"] == "+" else -1,
+                            r["fatigue_region"], r["model"], r["lateral"] == "yes")
+            by_dof[g.dof].append((g, table, i))
+            groups.append(g)
+        for dof in dofs:
+            gs = by_dof.get(dof, [])
+            if len(gs) != 2:
+                table = self.t[S]["muscle_groups"]
+                cell = table.cells[gs[-1][2]]["dof"] if gs else "A1"
+                self.problems.append(Problem(table.file, table.sheet, cell,
+                                             f"DOF {dof!r} has {len(gs)} muscle groups; expected "
+                                             "exactly two, one of each torque sign"))
+            elif gs[0][0].sign == gs[1][0].sign:
+                g, table, i = gs[1]
+                self.bad(table, i, "torque_sign", f"both muscle groups of {dof!r} have torque "
+                         f"sign {'+' if g.sign > 0 else '-'}; expected one + and one -")
+        self.groups = tuple(groups)
+        self.group_names = {g.name for g in groups}
+
+        curves = defaultdict(dict)
+        for table, i, r in self.rows(S, "curves"):
+            key = self.group_of(table, i, r)
+            if key is None:
+                continue
+            combo = (r["sex"], r["age_group"])
+            if combo in curves[key]:
+                self.bad(table, i, "sex", f"a second curve row for {key}, {combo[0]}, "
+                         f"{combo[1]}; expected one")
+            curves[key][combo] = Curve(r["shape"], r["c1"], r["c1_sd"], r["c2"], r["c3"], r["c4"],
+                                       r["c5"], r["c6"])
+        grids = self.grids()
+        sex_f = self.keyed(S, "sex_factors", lambda r: "female_to_male")
+        age_f = {}
+        for table, i, r in self.rows(S, "age_factors"):
+            key = self.group_of(table, i, r)
+            if key:
+                age_f[(key, r["sex"], r["age_group"])] = r["factor"]
+        resolved = {}
+        mg = self.t[S]["muscle_groups"]
+        for j, g in enumerate(self.groups):
+            for sex, age in COMBOS:
+                res = self.resolve(g, sex, age, curves.get(g.name, {}), grids, sex_f, age_f)
+                if isinstance(res, str):
+                    row = next(k for k, r in enumerate(mg.rows)
+                               if r["dof"] == g.dof and r["direction"] == g.direction)
+                    self.bad(mg, row, "model", res)
+                    break
+                resolved[(g.name, sex, age)] = res
+        neighbours = defaultdict(list)
+        pts = defaultdict(list)
+        for table, i, r in self.rows(S, "neighbours"):
+            key = self.group_of(table, i, r)
+            if key is None:
+                continue
+            if r["neighbour"] not in self.dofs or r["neighbour"] == r["dof"]:
+                self.bad(table, i, "neighbour", f"unknown neighbour DOF {r['neighbour']!r}; "
+                         f"expected another DOF of {', '.join(self.dofs)}")
+                continue
+            pts[(key, r["neighbour"])].append((r["neighbour_angle"], r["factor"], table, i))
+        for (key, nb), rows in pts.items():
+            angles = [a for a, *_ in rows]
+            if self.axis_problem(rows, angles, "neighbour_angle"):
+                continue
+            neighbours[key].append(Factor(nb, _ro(angles), _ro([f for _, f, *_ in rows])))
+        hand = {}
+        for table, i, r in self.rows(S, "handedness"):
+            key = self.group_of(table, i, r)
+            if key:
+                hand[(key, r["handedness"])] = (r["right"], r["left"])
+        passive = defaultdict(list)
+        for table, i, r in self.rows(S, "passive"):
+            if r["dof"] not in self.dofs:
+                self.bad(table, i, "dof", f"unknown DOF {r['dof']!r}")
+                continue
+            need = ("a0",) if r["term"] == "exp" else ("value",)
+            for c in need:
+                if r[c] is None:
+                    self.bad(table, i, c, f"empty cell; a {r['term']} term needs {c}")
+            passive[r["dof"]].append(r)
+        paper = tuple(r for _, _, r in self.rows(S, "paper1990"))
+
+        A = "anthropometry.xlsx"
+        body = {}
+        for _, _, r in self.rows(A, "stature_mass"):
+            body[r["sex"]] = {k: v for k, v in r.items() if k.startswith(("stature", "mass"))}
+        for sex in SEXES:
+            if sex not in body:
+                t = self.t[A]["stature_mass"]
+                self.problems.append(Problem(t.file, t.sheet, "A1", f"no row for sex {sex!r}"))
+        lengths = {(r["measure"], r["sex"]): r["fraction"]
+                   for _, _, r in self.rows(A, "segment_lengths")}
+        inertia = {(r["segment"], r["sex"]): r for _, _, r in self.rows(A, "segment_inertia")}
+        rom = {}
+        for table, i, r in self.rows(A, "rom"):
+            if r["dof"] not in self.dofs:
+                self.bad(table, i, "dof", f"unknown DOF {r['dof']!r}; expected one of "
+                         f"{', '.join(self.dofs)}")
+            elif r["lower"] >= r["upper"]:
+                self.bad(table, i, "upper", f"upper {math.degrees(r['upper']):g} deg must "
+                         f"exceed lower {math.degrees(r['lower']):g} deg")
+            else:
+                rom[r["dof"]] = (r["lower"], r["upper"])
+        for dof in self.dofs:
+            if dof not in rom:
+                t = self.t[A]["rom"]
+                self.problems.append(Problem(t.file, t.sheet, "A1", f"no range of motion for "
+                                             f"DOF {dof!r}"))
+
+        F = "fatigue.xlsx"
+        fatigue = {(r["region"], r["sex"]): (r["F"], r["R"], r["r"] if r["r"] else 15.0)
+                   for _, _, r in self.rows(F, "three_compartment")}
+        for j, g in enumerate(self.groups):
+            for sex in SEXES:
+                if (g.fatigue_region, sex) not in fatigue and (g.fatigue_region, "any") not in fatigue:
+                    row = next(k for k, r in enumerate(mg.rows)
+                               if r["dof"] == g.dof and r["direction"] == g.direction)
+                    self.bad(mg, row, "fatigue_region", f"fatigue region {g.fatigue_region!r} "
+                             f"has no row for sex {sex} or 'any' in fatigue.xlsx!"
+                             "three_compartment")
+                    break
+        endurance = {r["region"]: (r["b0"], r["b1"], r["r2"])
+                     for _, _, r in self.rows(F, "endurance")}
+        agents = self.agents()
+        counts = {
+            "DOFs": len(self.dofs),
+            "muscle groups": len(self.groups),
+            "curves": sum(len(v) for v in curves.values()),
+            "grid points": len(self.t[S]["grids"].rows),
+            "neighbour factors": len(self.t[S]["neighbours"].rows),
+            "agents": len(agents),
+            "sources": sum(len(v) for v in self.sources.values()),
+        }
+        return Database(
+            folder=next(iter(paths.values())).parent, files=dict(paths), dofs=self.dofs,
+            positive_motion=motion, groups=self.groups, resolved=resolved,
+            neighbours={k: tuple(v) for k, v in neighbours.items()}, handedness=hand,
+            passive={k: tuple(v) for k, v in passive.items()}, paper1990=paper, body=body,
+            segment_lengths=lengths, segment_inertia=inertia, rom=rom, fatigue=fatigue,
+            endurance=endurance, agents=agents, counts=counts,
+        )
+
+    def keyed(self, book, sheet, column):
+        out = {}
+        for table, i, r in self.rows(book, sheet):
+            key = self.group_of(table, i, r)
+            if key:
+                out[key] = r[column(r)]
+        return out
+
+    def axis_problem(self, rows, values, column) -> bool:
+        """Report an unsorted axis or a duplicate point; True if there was one."""
+        for k in range(1, len(values)):
+            table, i = rows[k][-2], rows[k][-1]
+            if values[k] == values[k - 1]:
+                self.bad(table, i, column, f"duplicate grid point {math.degrees(values[k]):g} "
+                         "deg; expected each angle once")
+                return True
+            if values[k] < values[k - 1]:
+                self.bad(table, i, column, f"grid axis not sorted: "
+                         f"{math.degrees(values[k]):g} deg after "
+                         f"{math.degrees(values[k - 1]):g} deg; expected increasing angles")
+                return True
+        return False
+
+    def grids(self) -> dict[str, dict[tuple[str, str], Grid]]:
+        S = "strength.xlsx"
+        blocks = defaultdict(list)
+        for table, i, r in self.rows(S, "grids"):
+            key = self.group_of(table, i, r)
+            if key is None:
+                continue
+            nb = r["neighbour"]
+            if nb is not None and (nb not in self.dofs or nb == r["dof"]):
+                self.bad(table, i, "neighbour", f"unknown neighbour DOF {nb!r}; expected "
+                         f"another DOF of {', '.join(self.dofs)}, or empty")
+                continue
+            if nb is not None and r["neighbour_angle"] is None:
+                self.bad(table, i, "neighbour_angle", "empty cell; a neighbour needs its angle")
+                continue
+            sd = r["sd"] if r["sd"] is not None else (
+                r["cv"] * r["tau"] if r.get("cv") is not None else None)
+            if sd is None:
+                self.bad(table, i, "sd", "empty cell; expected sd_Nm or cv_ratio")
+                continue
+            blocks[(r["table"], key, r["sex"], r["age_group"])].append(
+                (nb, r["neighbour_angle"] or 0.0, r["angle"], r["tau"], sd, table, i))
+        out = defaultdict(dict)
+        for (name, key, sex, age), rows in blocks.items():
+            nbs = {nb for nb, *_ in rows}
+            if len(nbs) > 1:
+                table, i = rows[-1][-2], rows[-1][-1]
+                self.bad(table, i, "neighbour", f"grid {name!r} mixes neighbours "
+                         f"{sorted(map(str, nbs))}; expected one")
+                continue
+            nb_axis = sorted({a for _, a, *_ in rows})
+            own, tau, sd, bad = None, [], [], False
+            for a in nb_axis:
+                block = [r for r in rows if r[1] == a]
+                angles = [r[2] for r in block]
+                if self.axis_problem([(r[-2], r[-1]) for r in block], angles, "angle"):
+                    bad = True
+                    break
+                if own is None:
+                    own = angles
+                elif angles != own:
+                    table, i = block[-1][-2], block[-1][-1]
+                    self.bad(table, i, "angle", f"grid {name!r} is not a full rectangle: its "
+                             "own-angle axis differs between neighbour angles")
+                    bad = True
+                    break
+                tau.append([r[3] for r in block])
+                sd.append([r[4] for r in block])
+            if not bad:
+                out[name][(sex, age)] = Grid(name, next(iter(nbs)), _ro(own), _ro(nb_axis),
+                                             _ro(tau), _ro(sd))
+        return out
+
+    def resolve(self, g, sex, age, curves, grids, sex_f, age_f) -> Resolved | str:
+        """Find the table serving (g, sex, age), or a message saying why none does."""
+
+        def find(table):
+            for s in (sex, "any"):
+                for a in (age, "any"):
+                    if (s, a) in table:
+                        return table[(s, a)], 1.0
+            factor = 1.0
+            alt_sex = sex
+            if sex == "F" and not any(s in ("F", "any") for s, _ in table):
+                if g.name not in sex_f:
+                    return None, f"{g.name}: no female data and no sex_factors row"
+                factor, alt_sex = sex_f[g.name], "M"
+            for a in (age, "any", "18-25"):
+                if (alt_sex, a) in table:
+                    if a == "18-25" and age != "18-25":
+                        af = age_f.get((g.name, sex, age))
+                        if af is None:
+                            return None, (f"{g.name}: no data for {sex} {age} and no "
+                                          "age_factors row to derive it from 18-25")
+                        factor *= af
+                    return table[(alt_sex, a)], factor
+            return None, f"{g.name}: no data for {sex} {age}"
+
+        velocity, _ = find(curves) if curves else (None, 1.0)
+        if g.model == "curve":
+            model, factor = find(curves) if curves else (None, f"{g.name}: no curve rows")
+        elif g.model in grids:
+            model, factor = find(grids[g.model])
+        else:
+            return (f"model {g.model!r} of {g.name} is neither 'curve' nor a table of the "
+                    f"grids sheet ({', '.join(sorted(grids)) or 'none'})")
+        if model is None:
+            return factor
+        return Resolved(model, factor, velocity if isinstance(velocity, Curve) else None)
+
+    def agents(self) -> dict[str, dict[str, Any]]:
+        G = "agents.xlsx"
+        table = self.t[G]["agents"]
+        mult_cols = {}
+        for head in table.extra:
+            if head.endswith("_ratio"):
+                name = head[: -len("_ratio")]
+                if name in self.group_names:
+                    mult_cols[head] = name
+                    continue
+            self.problems.append(Problem(table.file, table.sheet, table.cells[0].get(head, "1")
+                                         if table.cells else "1",
+                                         f"column {head!r} is not a muscle group multiplier; "
+                                         f"expected <group>_ratio with group one of "
+                                         f"{', '.join(sorted(self.group_names))}"))
+        out = {}
+        for table, i, r in self.rows(G, "agents"):
+            for c in ("percentile", "stature_percentile", "strength_percentile"):
+                v = r.get(c)
+                if v is not None and not 0 < v < 100:
+                    self.bad(table, i, c, f"percentile {v:g} is outside (0, 100)")
+            mult = {}
+            for head, g in mult_cols.items():
+                v = r[head]
+                if v is None:
+                    continue
+                try:
+                    v = float(v)
+                except (TypeError, ValueError):
+                    self.bad(table, i, head, f"{v!r} is not a number; expected a multiplier > 0")
+                    continue
+                if not v > 0:
+                    self.bad(table, i, head, f"{v:g} must be greater than 0")
+                mult[g] = v
+            if r["name"] in out:
+                self.bad(table, i, "name", f"agent {r['name']!r} is defined twice")
+            out[r["name"]] = {**{k: v for k, v in r.items() if k not in mult_cols},
+                              "multipliers": mult}
+        return out
+
+
+def _ro(values) -> np.ndarray:
+    a = np.array(values, dtype=float)
+    a.setflags(write=False)
+    return a

@@ -1,0 +1,76 @@
+"""Strength-curve plots like Figure 1 of Lee et al. (1990)."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+from .agent import Agent
+
+
+def strength_curves(agent: Agent, dof: str, q: np.ndarray, path: str | Path,
+                    n_lines: int = 3) -> Path:
+    """Plot both muscle groups of ``dof`` over its range of motion and save to ``path``.
+
+    Where a group's strength depends on a neighbouring DOF, one line is drawn for each of
+    ``n_lines`` neighbour angles spread over the neighbour's table (other DOFs stay at ``q``).
+    The file is written atomically.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    db = agent.db
+    lo, hi = db.rom[dof]
+    theta = np.linspace(lo, hi, 241)
+    i = db.dof_index(dof)
+    fig, ax = plt.subplots(figsize=(7.5, 4.6), dpi=130)
+    colours = {+1: "tab:blue", -1: "tab:red"}
+    for g in (x for x in db.groups if x.dof == dof):
+        factors = db.neighbours.get(g.name, ())
+        res = db.resolved[(g.name, str(agent.sex), str(agent.age_group))]
+        nb = factors[0].neighbour if factors else getattr(res.model, "neighbour", None)
+        if nb:
+            nb_axis = factors[0].angle if factors else res.model.nb
+            angles = np.linspace(nb_axis[0], nb_axis[-1], n_lines)
+        else:
+            angles = [None]
+        styles = ["-", "--", ":", "-."]
+        for k, a in enumerate(angles):
+            Q = np.repeat(q[None, :], theta.size, axis=0)
+            Q[:, i] = theta
+            label = f"{g.direction}"
+            if a is not None:
+                Q[:, db.dof_index(nb)] = a
+                label += f", {nb} {np.degrees(a):.0f}°"
+            tau = agent.tau_max(g.dof, g.direction, Q, warn=False)
+            ax.plot(np.degrees(theta), tau, styles[k % 4], color=colours[g.sign], label=label,
+                    lw=1.8)
+    d = agent.describe()
+    ax.set_xlabel(f"{dof} angle [deg]  (+ = {db.positive_motion[dof]})")
+    ax.set_ylabel("maximum isometric torque τmax [N·m]")
+    ax.set_title(f"{dof.capitalize()} strength: {d['name']} ({d['sex']}, "
+                 f"{d['percentile']:g}th pct, {d['age']})")
+    ax.set_xlim(np.degrees(lo), np.degrees(hi))
+    ax.set_ylim(bottom=0)
+    ax.grid(alpha=0.3)
+    ax.legend(frameon=False, fontsize=9)
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}-", suffix=path.suffix or ".png",
+                               dir=path.parent)
+    os.close(fd)
+    try:
+        fig.savefig(tmp)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    finally:
+        plt.close(fig)
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    return path

@@ -1,0 +1,215 @@
+"""Batched rigid-body dynamics of a :class:`~sgm.body.Body`: RNEA and CRBA.
+
+Both algorithms (Featherstone 2008, ch. 5-6) are written in the world frame about the world
+origin. There the tree recursions ``v_i = v_parent + S_i qdot_i`` and
+``f_parent += f_i`` become sums over each link's support set (the joints between it and the
+base), so every pass is one matrix product with the (n, n) support matrix instead of a Python
+loop; only forward kinematics loops over the joints.
+
+Torques are positive about each joint axis; ``tau = M(q) qddot + C(q, qdot) qdot + g(q)
+- sum_k J_k^T F_k`` where ``F_k`` are external wrenches acting *on* the body.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from sgm.body import Body
+from sgm.kinematics import (
+    Frames,
+    PointSpec,
+    _crf,
+    _crm,
+    _cross,
+    _joint_array,
+    _link_coms,
+    _motion_subspace,
+    _resolve_point,
+    _skew,
+    _world_point,
+    forward_kinematics,
+)
+
+__all__ = [
+    "GRAVITY",
+    "bias_forces",
+    "gravity_torques",
+    "inverse_dynamics",
+    "mass_matrix",
+    "static_torques",
+]
+
+GRAVITY = (0.0, 0.0, -9.81)
+"""Default gravitational acceleration in the world frame [m/s^2]."""
+
+# An external load acting on the body: (point name, force[, moment]) or
+# (link, offset, force[, moment]); force [N] and moment [N m] are world-frame (..., 3) arrays.
+ExternalForce = (
+    tuple[str, np.ndarray]
+    | tuple[str, np.ndarray, np.ndarray]
+    | tuple[int, np.ndarray, np.ndarray]
+    | tuple[int, np.ndarray, np.ndarray, np.ndarray]
+)
+
+
+def _spatial_inertia(body: Body, frames: Frames) -> np.ndarray:
+    """Link spatial inertias (..., n, 6, 6) in the world frame about the world origin."""
+    c = _skew(_link_coms(body, frames))
+    m = body.mass[..., None, None]
+    rot = frames.R @ body.inertia @ np.swapaxes(frames.R, -1, -2)
+    # Featherstone eq. 2.63 rearranged for (linear; angular) ordering: h = m (v + w x c),
+    # angular momentum about the origin = I_c w + c x h.
+    top = np.concatenate((np.broadcast_to(m * np.eye(3), c.shape), -m * c), axis=-1)
+    bottom = np.concatenate((m * c, rot - m * (c @ c)), axis=-1)
+    return np.concatenate((top, bottom), axis=-2)
+
+
+def _external_wrenches(
+    body: Body, frames: Frames, f_ext: Sequence[ExternalForce]
+) -> list[tuple[int, np.ndarray]]:
+    """(link, spatial force (..., 6) about the world origin) for each external load."""
+    wrenches = []
+    for load in f_ext:
+        if isinstance(load[0], str):
+            (link, offset), rest = _resolve_point(body, load[0]), load[1:]
+        else:
+            (link, offset), rest = _resolve_point(body, load[:2]), load[2:]
+        if len(rest) not in (1, 2):
+            raise ValueError(
+                "each external load is (point, force[, moment]) or (link, offset, force[, moment])"
+            )
+        force = np.asarray(rest[0], dtype=float)
+        moment = _cross(_world_point(frames, link, offset), force)
+        if len(rest) == 2:
+            moment = moment + np.asarray(rest[1], dtype=float)
+        force, moment = np.broadcast_arrays(force, moment)
+        wrenches.append((link, np.concatenate((force, moment), axis=-1)))
+    return wrenches
+
+
+def inverse_dynamics(
+    body: Body,
+    q: np.ndarray,
+    qdot: np.ndarray,
+    qddot: np.ndarray,
+    gravity: Sequence[float] = GRAVITY,
+    f_ext: Sequence[ExternalForce] | None = None,
+) -> np.ndarray:
+    """Joint torques producing ``qddot`` (recursive Newton-Euler algorithm).
+
+    Parameters
+    ----------
+    body : Body
+    q, qdot, qddot : array_like, shape (..., n)
+        Joint angles [rad], rates [rad/s] and accelerations [rad/s^2].
+    gravity : array_like, shape (..., 3)
+        Gravitational acceleration in the world frame [m/s^2].
+    f_ext : sequence of tuples, optional
+        External loads acting on the body, each ``(point_name, force[, moment])`` or
+        ``(link, offset, force[, moment])``: offset (..., 3) in the link frame [m], force
+        (..., 3) [N] applied at the point and optional pure moment (..., 3) [N m], both
+        world frame.
+
+    Returns
+    -------
+    ndarray, shape (..., n)
+        ``M qddot + C qdot + g - sum J^T F_ext`` [N m].
+    """
+    qdot = _joint_array(body, qdot, "qdot")
+    qddot = _joint_array(body, qddot, "qddot")
+    frames = forward_kinematics(body, q)
+    support = body.support.astype(float)
+    s = _motion_subspace(body, frames)
+    s_qdot = s * qdot[..., None]
+    v = support @ s_qdot
+    # Gravity enters as a fictitious upward acceleration of the base.
+    base_acc = np.concatenate((-np.asarray(gravity, dtype=float), np.zeros(3)), axis=-1)
+    a = base_acc[..., None, :] + support @ (s * qddot[..., None] + _crm(v, s_qdot))
+    inertia = _spatial_inertia(body, frames)
+    momentum = (inertia @ v[..., None])[..., 0]
+    f = (inertia @ a[..., None])[..., 0] + _crf(v, momentum)
+    for link, wrench in _external_wrenches(body, frames, f_ext or ()):
+        f = f - np.where(np.arange(body.n_dof)[:, None] == link, wrench[..., None, :], 0.0)
+    # Force transmitted by joint i = sum over the subtree of link i.
+    subtree = support.T @ f
+    return np.einsum("...na,...na->...n", s, subtree)
+
+
+def mass_matrix(body: Body, q: np.ndarray) -> np.ndarray:
+    """Joint-space inertia matrix (composite-rigid-body algorithm).
+
+    Parameters
+    ----------
+    body : Body
+    q : array_like, shape (..., n)
+        Joint angles [rad].
+
+    Returns
+    -------
+    ndarray, shape (..., n, n)
+        Symmetric positive-definite ``M(q)`` [kg m^2].
+    """
+    frames = forward_kinematics(body, q)
+    support = body.support.astype(float)
+    s = _motion_subspace(body, frames)
+    inertia = _spatial_inertia(body, frames)
+    composite = np.einsum("ki,...kab->...iab", support, inertia)
+    f = (composite @ s[..., None])[..., 0]
+    # M_ij = S_j . (I^c_i S_i) for j on the support of i; the rest follows from symmetry.
+    lower = np.einsum("...ia,...ja->...ij", f, s) * support
+    return lower + np.swapaxes(lower, -1, -2) - lower * np.eye(body.n_dof)
+
+
+def bias_forces(
+    body: Body, q: np.ndarray, qdot: np.ndarray, gravity: Sequence[float] = GRAVITY
+) -> np.ndarray:
+    """Coriolis, centrifugal and gravity torques ``C(q, qdot) qdot + g(q)``, (..., n) [N m]."""
+    qdot = _joint_array(body, qdot, "qdot")
+    return inverse_dynamics(body, q, qdot, np.zeros_like(qdot), gravity)
+
+
+def gravity_torques(
+    body: Body, q: np.ndarray, gravity: Sequence[float] = GRAVITY
+) -> np.ndarray:
+    """Torques ``g(q)`` the joints must produce to hold the posture still, (..., n) [N m]."""
+    q = _joint_array(body, q, "q")
+    zero = np.zeros_like(q)
+    return inverse_dynamics(body, q, zero, zero, gravity)
+
+
+def static_torques(
+    body: Body,
+    q: np.ndarray,
+    force: np.ndarray,
+    point: PointSpec,
+    gravity: Sequence[float] = GRAVITY,
+    include_gravity: bool = True,
+) -> np.ndarray:
+    """Torques required to hold a posture against gravity and a load at a point.
+
+    Parameters
+    ----------
+    body : Body
+    q : array_like, shape (..., n)
+        Joint angles [rad].
+    force : array_like, shape (..., 3)
+        World-frame force acting on the body at ``point`` [N]; a held weight W is (0, 0, -W).
+    point : str or (int, array_like (..., 3))
+        Point name or (link, offset in the link frame [m]).
+    gravity : array_like, shape (..., 3)
+        Gravitational acceleration [m/s^2].
+    include_gravity : bool
+        If False, return only the load part ``-J^T F``.
+
+    Returns
+    -------
+    ndarray, shape (..., n)
+        ``g(q) - J^T F`` [N m].
+    """
+    q = _joint_array(body, q, "q")
+    zero = np.zeros_like(q)
+    load = (point, force) if isinstance(point, str) else (*point, force)
+    g = gravity if include_gravity else np.zeros(3)
+    return inverse_dynamics(body, q, zero, zero, g, f_ext=[load])

@@ -1,0 +1,197 @@
+"""Positional inverse kinematics by damped least squares with joint-limit clamping."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sgm.body import Body
+from sgm.errors import UnreachableTargetError
+from sgm.kinematics import (
+    PointSpec,
+    _joint_array,
+    _point_jacobian,
+    _resolve_point,
+    forward_kinematics,
+)
+
+__all__ = ["IKResult", "solve_ik"]
+
+# A member that has not improved its best error by _PROGRESS_M in _PATIENCE iterations is
+# stuck (target out of reach, or a limit-induced local minimum) and stops early.
+_PATIENCE = 20
+_PROGRESS_M = 1e-9
+
+
+@dataclass(frozen=True, eq=False)
+class IKResult:
+    """Outcome of :func:`solve_ik` (best iterate of each batch member).
+
+    Attributes
+    ----------
+    q : ndarray, shape (..., n)
+        Joint angles [rad], within the limits.
+    position : ndarray, shape (..., 3)
+        Point position reached [m].
+    error_m : ndarray, shape (...)
+        Distance from the target [m].
+    iterations : ndarray of int, shape (...)
+        Iterations spent on each member, restarts included.
+    converged : ndarray of bool, shape (...)
+        ``error_m <= tol``.
+    """
+
+    q: np.ndarray
+    position: np.ndarray
+    error_m: np.ndarray
+    iterations: np.ndarray
+    converged: np.ndarray
+
+
+def _dls_step(
+    jac: np.ndarray, weight: np.ndarray, error: np.ndarray, damping: float
+) -> np.ndarray:
+    """Weighted damped least squares: ``W J^T (J W J^T + damping^2 I)^-1 error``."""
+    wjt = weight[..., :, None] * np.swapaxes(jac, -1, -2)
+    y = np.linalg.solve(jac @ wjt + damping**2 * np.eye(3), error[..., None])
+    return (wjt @ y)[..., 0]
+
+
+def _descend(body, q, target, link, offset, w, damping, max_iter, tol, max_step):
+    """DLS iterations from ``q``; returns each member's best iterate."""
+    batch = target.shape[:-1]
+    best_q = q
+    best_x = np.zeros(target.shape)
+    best_err = np.full(batch, np.inf)
+    stale = np.zeros(batch, dtype=int)
+    iterations = np.zeros(batch, dtype=int)
+    running = np.ones(batch, dtype=bool)
+    for iteration in range(max_iter + 1):
+        x, linear, _ = _point_jacobian(body, forward_kinematics(body, q), link, offset)
+        error = target - x
+        err = np.linalg.norm(error, axis=-1)
+        improved = err < best_err - _PROGRESS_M
+        best_q = np.where(improved[..., None], q, best_q)
+        best_x = np.where(improved[..., None], x, best_x)
+        best_err = np.where(improved, err, best_err)
+        stale = np.where(improved, 0, stale + 1)
+        running = running & (best_err > tol) & (stale < _PATIENCE)
+        if iteration == max_iter or not running.any():
+            break
+        iterations = iterations + running
+        step = error * np.minimum(1.0, max_step / np.maximum(err, 1e-300))[..., None]
+        jac = np.swapaxes(linear, -1, -2)
+        dq = _dls_step(jac, w, step, damping)
+        # Joints pinned on a limit would only waste the step: re-solve without them.
+        blocked = ((q <= body.lower) & (dq < 0)) | ((q >= body.upper) & (dq > 0))
+        if blocked.any():
+            dq = _dls_step(jac, np.where(blocked, 0.0, w), step, damping)
+        q = np.where(running[..., None], np.clip(q + dq, body.lower, body.upper), q)
+    return best_q, best_x, best_err, iterations
+
+
+def solve_ik(
+    body: Body,
+    q0: np.ndarray,
+    target: np.ndarray,
+    point: PointSpec,
+    weights: np.ndarray | None = None,
+    damping: float = 0.05,
+    max_iter: int = 200,
+    tol: float = 1e-4,
+    active: np.ndarray | None = None,
+    max_step: float = 0.3,
+    restarts: int = 8,
+    seed: int = 0,
+    strict: bool = True,
+) -> IKResult:
+    """Move a body point to a target position.
+
+    Each iteration takes the weighted damped-least-squares step
+    ``dq = W J^T (J W J^T + damping^2 I)^-1 e`` towards the (length-clamped) error ``e``,
+    re-solves without the joints that sit on a limit and push outward, and clips ``q`` to the
+    limits. Joint limits create local minima; members stuck in one are restarted from
+    seeded random postures (movable joints only), so results stay deterministic.
+
+    Parameters
+    ----------
+    body : Body
+    q0 : array_like, shape (..., n)
+        Initial joint angles [rad].
+    target : array_like, shape (..., 3)
+        Target world position of the point [m]; one per batch member.
+    point : str or (int, array_like (..., 3))
+        Point name or (link, offset in the link frame [m]).
+    weights : array_like, shape (..., n), optional
+        Non-negative joint weights; larger moves more, 0 freezes the joint. Default all 1.
+    damping : float
+        Damping ``lambda`` [m]; trades accuracy near singularities for stability.
+    max_iter : int
+        Iteration bound per attempt.
+    tol : float
+        Convergence threshold on the position error [m].
+    active : array_like of bool, shape (..., n), optional
+        Joints allowed to move (False behaves as weight 0).
+    max_step : float
+        Largest Cartesian error tracked per iteration [m] (Buss 2004 target clamping).
+    restarts : int
+        Extra attempts for members that did not converge from ``q0``; 0 disables.
+    seed : int
+        Seed of the restart postures.
+    strict : bool
+        If True, raise when any member does not converge.
+
+    Returns
+    -------
+    IKResult
+
+    Raises
+    ------
+    UnreachableTargetError
+        With ``strict=True``, for the members whose best error exceeds ``tol``.
+    """
+    link, offset = _resolve_point(body, point)
+    q0 = _joint_array(body, q0, "q0")
+    target = np.asarray(target, dtype=float)
+    w = np.ones(body.n_dof) if weights is None else np.asarray(weights, dtype=float)
+    if np.any(w < 0):
+        raise ValueError("joint weights must be non-negative")
+    if active is not None:
+        w = w * np.asarray(active, dtype=bool)
+    batch = np.broadcast_shapes(
+        q0.shape[:-1], target.shape[:-1], w.shape[:-1], offset.shape[:-1], body.batch_shape
+    )
+    q0 = np.clip(np.broadcast_to(q0, (*batch, body.n_dof)), body.lower, body.upper)
+    target = np.broadcast_to(target, (*batch, 3))
+    offset = np.broadcast_to(offset, (*batch, 3))
+    w = np.broadcast_to(w, q0.shape)
+    options = (damping, max_iter, tol, max_step)
+
+    q, x, err, iterations = _descend(body, q0, target, link, offset, w, *options)
+    q, x, err, iterations = q.copy(), x.copy(), err.copy(), iterations.copy()
+    rng = np.random.default_rng(seed)
+    for _ in range(restarts):
+        failed = err > tol
+        if not failed.any():
+            break
+        # Retry only the failed members, as a flat sub-batch.
+        sub = body.take(failed, batch) if body.batch_shape else body
+        random = rng.uniform(body.lower, body.upper, q0[failed].shape)
+        start = np.where(w[failed] > 0, random, q0[failed])
+        q1, x1, err1, it1 = _descend(
+            sub, start, target[failed], link, offset[failed], w[failed], *options
+        )
+        better = err1 < err[failed]
+        q[failed] = np.where(better[:, None], q1, q[failed])
+        x[failed] = np.where(better[:, None], x1, x[failed])
+        err[failed] = np.minimum(err1, err[failed])
+        iterations[failed] += it1
+
+    converged = err <= tol
+    if strict and not converged.all():
+        if batch == ():
+            raise UnreachableTargetError(target, x, float(err))
+        failed = ~converged
+        raise UnreachableTargetError(target[failed], x[failed], err[failed])
+    return IKResult(q=q, position=x, error_m=err, iterations=iterations, converged=converged)

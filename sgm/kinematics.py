@@ -1,0 +1,343 @@
+"""Batched forward kinematics, Jacobians and balance of a :class:`~sgm.body.Body`.
+
+Every function accepts joint angles ``q`` of shape (..., n); the leading axes broadcast against
+``body.batch_shape``. Spatial vectors used internally are expressed in the world frame about
+the world origin, ordered (linear; angular) for motions and (force; moment) for forces.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sgm.body import Body
+
+__all__ = [
+    "Balance",
+    "Frames",
+    "balance",
+    "center_of_mass",
+    "forward_kinematics",
+    "jacobian",
+    "jdot_qdot",
+    "link_com_positions",
+    "point_position",
+]
+
+# A point on the body: a name from ``body.points`` or ``(link, offset (..., 3) [m])``.
+PointSpec = str | tuple[int, np.ndarray]
+
+
+@dataclass(frozen=True, eq=False)
+class Frames:
+    """World poses of all link (= joint) frames.
+
+    Attributes
+    ----------
+    R : ndarray, shape (..., n, 3, 3)
+        Link-to-world rotations.
+    p : ndarray, shape (..., n, 3)
+        World positions of the joint origins [m].
+    """
+
+    R: np.ndarray
+    p: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class Balance:
+    """Static balance of a posture over a base of support.
+
+    Attributes
+    ----------
+    com : ndarray, shape (..., 3)
+        Whole-body centre of mass [m].
+    margin_m : ndarray, shape (...)
+        Signed distance from the floor projection of the COM to the nearest edge of the
+        support region [m]; positive inside.
+    balanced : ndarray of bool, shape (...)
+        ``margin_m >= 0``.
+    """
+
+    com: np.ndarray
+    margin_m: np.ndarray
+    balanced: np.ndarray
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    # np.cross pays for axis juggling on every call; this is ~3x faster on small batches.
+    a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
+    b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0), axis=-1)
+
+
+def _skew(v: np.ndarray) -> np.ndarray:
+    zero = np.zeros_like(v[..., 0])
+    x, y, z = v[..., 0], v[..., 1], v[..., 2]
+    return np.stack(
+        (
+            np.stack((zero, -z, y), axis=-1),
+            np.stack((z, zero, -x), axis=-1),
+            np.stack((-y, x, zero), axis=-1),
+        ),
+        axis=-2,
+    )
+
+
+def _joint_array(body: Body, value, name: str) -> np.ndarray:
+    array = np.asarray(value, dtype=float)
+    if array.ndim == 0 or array.shape[-1] != body.n_dof:
+        raise ValueError(f"{name} must have shape (..., {body.n_dof}), got {array.shape}")
+    return array
+
+
+def _resolve_point(body: Body, point: PointSpec) -> tuple[int, np.ndarray]:
+    if isinstance(point, str):
+        try:
+            return body.points[point]
+        except KeyError:
+            raise KeyError(f"no point named {point!r}; points are {list(body.points)}") from None
+    link, offset = point
+    link = int(link)
+    if not 0 <= link < body.n_dof:
+        raise IndexError(f"link {link} out of range for {body.n_dof} links")
+    return link, np.asarray(offset, dtype=float)
+
+
+def _link_and_offset(body: Body, link: int | str, offset) -> tuple[int, np.ndarray]:
+    if isinstance(link, str):
+        if offset is not None:
+            raise TypeError("give either a point name or a link index with an offset")
+        return _resolve_point(body, link)
+    return _resolve_point(body, (link, np.zeros(3) if offset is None else offset))
+
+
+def forward_kinematics(body: Body, q: np.ndarray) -> Frames:
+    """World poses of every link frame.
+
+    Parameters
+    ----------
+    body : Body
+    q : array_like, shape (..., n)
+        Joint angles [rad].
+
+    Returns
+    -------
+    Frames
+        Rotations (..., n, 3, 3) and joint positions (..., n, 3) [m].
+    """
+    q = _joint_array(body, q, "q")
+    batch = np.broadcast_shapes(q.shape[:-1], body.batch_shape)
+    # Rodrigues: exp(theta [a]x) = 1 + sin(theta) [a]x + (1 - cos(theta)) [a]x^2.
+    k = _skew(body.axis)
+    k2 = k @ k
+    local = (
+        np.eye(3)
+        + np.sin(q)[..., None, None] * k
+        + (1.0 - np.cos(q))[..., None, None] * k2
+    )
+    rotations: list[np.ndarray] = []
+    positions: list[np.ndarray] = []
+    for i, parent in enumerate(body.parent):
+        origin = body.origin[..., i, :]
+        if parent < 0:
+            rotations.append(local[..., i, :, :])
+            positions.append(origin)
+        else:
+            r_parent = rotations[parent]
+            rotations.append(r_parent @ local[..., i, :, :])
+            positions.append(positions[parent] + (r_parent @ origin[..., None])[..., 0])
+    R = np.stack([np.broadcast_to(r, (*batch, 3, 3)) for r in rotations], axis=-3)
+    p = np.stack([np.broadcast_to(x, (*batch, 3)) for x in positions], axis=-2)
+    return Frames(R=R, p=p)
+
+
+def _world_axes(body: Body, frames: Frames) -> np.ndarray:
+    # A joint's rotation leaves its own axis fixed, so R_i a_i = R_parent a_i.
+    return np.einsum("...nij,nj->...ni", frames.R, body.axis)
+
+
+def _motion_subspace(body: Body, frames: Frames) -> np.ndarray:
+    """Joint motion vectors (..., n, 6) in the world frame about the world origin."""
+    z = _world_axes(body, frames)
+    return np.concatenate((_cross(frames.p, z), z), axis=-1)
+
+
+def _crm(v: np.ndarray, m: np.ndarray) -> np.ndarray:
+    """Spatial motion cross product v x m, (linear; angular) order."""
+    lin = _cross(v[..., 3:], m[..., :3]) + _cross(v[..., :3], m[..., 3:])
+    return np.concatenate((lin, _cross(v[..., 3:], m[..., 3:])), axis=-1)
+
+
+def _crf(v: np.ndarray, f: np.ndarray) -> np.ndarray:
+    """Spatial force cross product v x* f, (force; moment) order."""
+    moment = _cross(v[..., 3:], f[..., 3:]) + _cross(v[..., :3], f[..., :3])
+    return np.concatenate((_cross(v[..., 3:], f[..., :3]), moment), axis=-1)
+
+
+def _world_point(frames: Frames, link: int, offset: np.ndarray) -> np.ndarray:
+    return frames.p[..., link, :] + (frames.R[..., link, :, :] @ offset[..., None])[..., 0]
+
+
+def point_position(body: Body, q: np.ndarray, point: PointSpec) -> np.ndarray:
+    """World position of a body point.
+
+    Parameters
+    ----------
+    body : Body
+    q : array_like, shape (..., n)
+        Joint angles [rad].
+    point : str or (int, array_like (..., 3))
+        A name in ``body.points`` or a link index and an offset in that link's frame [m].
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        Position [m].
+    """
+    link, offset = _resolve_point(body, point)
+    return _world_point(forward_kinematics(body, q), link, offset)
+
+
+def _link_coms(body: Body, frames: Frames) -> np.ndarray:
+    return frames.p + (frames.R @ body.com[..., None])[..., 0]
+
+
+def link_com_positions(body: Body, q: np.ndarray) -> np.ndarray:
+    """World positions of the link centres of mass, shape (..., n, 3) [m]."""
+    return _link_coms(body, forward_kinematics(body, q))
+
+
+def center_of_mass(body: Body, q: np.ndarray) -> np.ndarray:
+    """Whole-body centre of mass including the base link, shape (..., 3) [m]."""
+    coms = link_com_positions(body, q)
+    moment = np.einsum("...n,...ni->...i", body.mass, coms) + body.base_mass[..., None] * (
+        body.base_com
+    )
+    total = body.mass.sum(axis=-1) + body.base_mass
+    return moment / total[..., None]
+
+
+def _point_jacobian(
+    body: Body, frames: Frames, link: int, offset: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Point position (..., 3) and the linear/angular Jacobian columns (..., n, 3) each."""
+    x = _world_point(frames, link, offset)
+    z = _world_axes(body, frames)
+    on_path = body.support[link][:, None]
+    linear = np.where(on_path, _cross(z, x[..., None, :] - frames.p), 0.0)
+    angular = np.where(on_path, z, 0.0)
+    return x, linear, angular
+
+
+def jacobian(
+    body: Body,
+    q: np.ndarray,
+    link: int | str,
+    offset: np.ndarray | None = None,
+    kind: str = "linear",
+) -> np.ndarray:
+    """Geometric Jacobian of a body point in the world frame.
+
+    Parameters
+    ----------
+    body : Body
+    q : array_like, shape (..., n)
+        Joint angles [rad].
+    link : int or str
+        Link index, or a point name from ``body.points`` (then ``offset`` must be None).
+    offset : array_like, shape (..., 3), optional
+        Point offset in the link frame [m]; default the link origin.
+    kind : {"linear", "full"}
+        ``"linear"``: (..., 3, n) point velocity per joint rate [m/rad].
+        ``"full"``: (..., 6, n), rows 0-2 the linear velocity of the point and rows 3-5 the
+        angular velocity of the link [rad/rad], both in world coordinates.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, n) or (..., 6, n)
+        Columns of joints not on the path from the base to ``link`` are zero.
+    """
+    if kind not in ("linear", "full"):
+        raise ValueError(f"kind must be 'linear' or 'full', got {kind!r}")
+    link, offset = _link_and_offset(body, link, offset)
+    _, linear, angular = _point_jacobian(body, forward_kinematics(body, q), link, offset)
+    columns = linear if kind == "linear" else np.concatenate((linear, angular), axis=-1)
+    return np.swapaxes(columns, -1, -2)
+
+
+def jdot_qdot(
+    body: Body,
+    q: np.ndarray,
+    qdot: np.ndarray,
+    link: int | str,
+    offset: np.ndarray | None = None,
+    kind: str = "linear",
+) -> np.ndarray:
+    """Velocity-product acceleration ``dJ/dt qdot`` of a body point (its acceleration at qddot=0).
+
+    This is the classical acceleration (second time derivative of the point position), not
+    the spatial acceleration.
+
+    Parameters
+    ----------
+    body : Body
+    q, qdot : array_like, shape (..., n)
+        Joint angles [rad] and rates [rad/s].
+    link, offset, kind
+        As in :func:`jacobian`.
+
+    Returns
+    -------
+    ndarray, shape (..., 3) or (..., 6)
+        Linear acceleration [m/s^2], followed for ``kind="full"`` by the angular
+        acceleration [rad/s^2], in world coordinates.
+    """
+    if kind not in ("linear", "full"):
+        raise ValueError(f"kind must be 'linear' or 'full', got {kind!r}")
+    link, offset = _link_and_offset(body, link, offset)
+    qdot = _joint_array(body, qdot, "qdot")
+    frames = forward_kinematics(body, q)
+    x = _world_point(frames, link, offset)
+    path = body.support[link].astype(float)
+    s_qdot = _motion_subspace(body, frames) * qdot[..., None]
+    # Only joints on the path contribute; each joint's own velocity v_j enters v_j x S_j qdot_j.
+    v_links = body.support.astype(float) @ s_qdot
+    v = np.einsum("j,...ja->...a", path, s_qdot)
+    a = np.einsum("j,...ja->...a", path, _crm(v_links, s_qdot))
+    omega, omega_dot = v[..., 3:], a[..., 3:]
+    x_dot = v[..., :3] + _cross(omega, x)
+    linear = a[..., :3] + _cross(omega_dot, x) + _cross(omega, x_dot)
+    return linear if kind == "linear" else np.concatenate((linear, omega_dot), axis=-1)
+
+
+def balance(
+    body: Body,
+    q: np.ndarray,
+    support_x: tuple[float, float],
+    support_y: tuple[float, float] | None = None,
+) -> Balance:
+    """Whether the floor projection of the COM lies inside a base of support.
+
+    Parameters
+    ----------
+    body : Body
+    q : array_like, shape (..., n)
+        Joint angles [rad].
+    support_x : (float, float)
+        Base-of-support interval along x, e.g. (heel, toe) [m].
+    support_y : (float, float), optional
+        Interval along y [m]; unbounded when omitted (sagittal analysis).
+
+    Returns
+    -------
+    Balance
+    """
+    com = center_of_mass(body, q)
+    lo, hi = support_x
+    margin = np.minimum(com[..., 0] - lo, hi - com[..., 0])
+    if support_y is not None:
+        lo, hi = support_y
+        margin = np.minimum(margin, np.minimum(com[..., 1] - lo, hi - com[..., 1]))
+    return Balance(com=com, margin_m=margin, balanced=margin >= 0)
