@@ -20,8 +20,12 @@ class CliError(click.ClickException):
 def data_option(f):
     """``--data DIR``: the workbook folder to use instead of the shipped one."""
     return click.option(
-        "--data", "data_dir", type=click.Path(file_okay=False, path_type=Path), default=None,
-        envvar="SGM_DATA", show_envvar=True,
+        "--data",
+        "data_dir",
+        type=click.Path(file_okay=False, path_type=Path),
+        default=None,
+        envvar="SGM_DATA",
+        show_envvar=True,
         help="Folder of edited workbooks (e.g. one made by 'sgm sass template').",
     )(f)
 
@@ -45,13 +49,15 @@ def parse_posture(text: str | None, db: Database, option: str = "--posture") -> 
         if not eq:
             raise click.BadParameter(f"{part.strip()!r} is not DOF=DEGREES", param_hint=option)
         if key not in db.dofs:
-            raise click.BadParameter(f"unknown DOF {key!r}; expected one of "
-                                     f"{', '.join(db.dofs)}", param_hint=option)
+            raise click.BadParameter(
+                f"unknown DOF {key!r}; expected one of {', '.join(db.dofs)}", param_hint=option
+            )
         try:
             out[key] = float(value)
         except ValueError:
-            raise click.BadParameter(f"{key}={value.strip()!r} is not a number of degrees",
-                                     param_hint=option) from None
+            raise click.BadParameter(
+                f"{key}={value.strip()!r} is not a number of degrees", param_hint=option
+            ) from None
         if not math.isfinite(out[key]):
             raise click.BadParameter(f"{key}={value.strip()!r} is not finite", param_hint=option)
     return out

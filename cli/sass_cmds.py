@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import io
 import json
 import math
 import shutil
@@ -44,8 +45,12 @@ def validate(workbooks: tuple[Path, ...], data_dir: Path | None) -> None:
 @click.option("--dof", required=True, help="DOF, e.g. elbow.")
 @click.option("--direction", required=True, help="Muscle group direction, e.g. flexion.")
 @click.option("--posture", default="", help='Angles in degrees, e.g. "knee=60,hip=30".')
-@click.option("--velocity", type=float, default=None,
-              help="Joint velocity of --dof [deg/s], + = the DOF's positive direction.")
+@click.option(
+    "--velocity",
+    type=float,
+    default=None,
+    help="Joint velocity of --dof [deg/s], + = the DOF's positive direction.",
+)
 @click.option("--side", type=click.Choice(["right", "left"]), default="right", show_default=True)
 @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
 @data_option
@@ -75,17 +80,23 @@ def query(spec, dof, direction, posture, velocity, side, as_json, data_dir) -> N
     if as_json:
         click.echo(json.dumps(out, indent=2))
     else:
-        click.echo(f"{agent.describe()['name']}: {dof} {direction} tau_max = "
-                   f"{out['tau_max_Nm']:.2f} N·m (population mean {out['mean_Nm']:.2f}, "
-                   f"SD {out['sd_Nm']:.2f})")
+        click.echo(
+            f"{agent.describe()['name']}: {dof} {direction} tau_max = "
+            f"{out['tau_max_Nm']:.2f} N·m (population mean {out['mean_Nm']:.2f}, "
+            f"SD {out['sd_Nm']:.2f})"
+        )
     for w in caught:
         click.echo(f"warning: {w.message}", err=True)
 
 
 @sass.command()
 @click.option("--agent", "spec", default=None, help="Agent spec, e.g. F50 or male:95.")
-@click.option("--dataset", type=click.Choice(["paper1990"]), default=None,
-              help="Show a published dataset instead (paper1990: Figure 2 of Lee et al. 1990).")
+@click.option(
+    "--dataset",
+    type=click.Choice(["paper1990"]),
+    default=None,
+    help="Show a published dataset instead (paper1990: Figure 2 of Lee et al. 1990).",
+)
 @click.option("--posture", default="", help='Angles in degrees, e.g. "shoulder=45,elbow=90".')
 @click.option("--csv", "as_csv", is_flag=True, help="Print CSV instead of a table.")
 @data_option
@@ -95,14 +106,18 @@ def show(spec, dataset, posture, as_csv, data_dir) -> None:
     if (spec is None) == (dataset is None):
         raise click.UsageError("give exactly one of --agent or --dataset")
     if dataset:
-        title, rows = "Lee et al. 1990, Figure 2 (right upper limb, 50th percentile)", \
-            paper1990_rows(db)
+        title, rows = (
+            "Lee et al. 1990, Figure 2 (right upper limb, 50th percentile)",
+            paper1990_rows(db),
+        )
     else:
         agent = agent_from_spec(spec, db)
         pose = parse_posture(posture, db)
         title, rows = figure2_rows(agent, posture_vector(pose, db.dofs))
     if as_csv:
-        write_csv(rows, click.get_text_stream("stdout"))
+        buf = io.StringIO()
+        write_csv(rows, buf)
+        click.echo(buf.getvalue(), nl=False)
     else:
         click.echo(render_table(title, rows))
 
@@ -111,8 +126,13 @@ def show(spec, dataset, posture, as_csv, data_dir) -> None:
 @click.option("--agent", "spec", required=True, help="Agent spec, e.g. M50.")
 @click.option("--dof", required=True, help="DOF to plot, e.g. knee.")
 @click.option("--posture", default="", help="Angles of the other DOFs [deg].")
-@click.option("-o", "--output", type=click.Path(dir_okay=False, path_type=Path), required=True,
-              help="PNG (or PDF/SVG) file to write.")
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False, path_type=Path),
+    required=True,
+    help="PNG (or PDF/SVG) file to write.",
+)
 @data_option
 def curves(spec, dof, posture, output, data_dir) -> None:
     """A Figure-1-like plot of both directions of DOF over its range of motion."""
@@ -135,13 +155,14 @@ def template(directory: Path, force: bool, data_dir: Path | None) -> None:
     sources = workbook_paths(data_dir)
     clash = [n for n in WORKBOOKS if (directory / n).exists()]
     if clash and not force:
-        raise CliError(f"{directory} already has {', '.join(clash)}; use --force "
-                                   "to overwrite")
+        raise CliError(f"{directory} already has {', '.join(clash)}; use --force to overwrite")
     directory.mkdir(parents=True, exist_ok=True)
     for name, src in sources.items():
         tmp = directory / f".{name}.tmp"
         shutil.copyfile(src, tmp)
         tmp.replace(directory / name)
     db = load_database(directory)
-    click.echo(f"wrote {len(sources)} workbooks to {directory} (valid: {db.counts['curves']} "
-               "curves); edit them and pass --data to any command")
+    click.echo(
+        f"wrote {len(sources)} workbooks to {directory} (valid: {db.counts['curves']} "
+        "curves); edit them and pass --data to any command"
+    )

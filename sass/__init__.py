@@ -5,9 +5,24 @@ this package validates them, scales them to agents and answers τmax(q) queries,
 populations.
 """
 
-from .agent import Agent, Strength, agent_from_spec, make_agent, percent_capable, sample_population, stack
+from .agent import (
+    Agent,
+    Strength,
+    agent_from_spec,
+    make_agent,
+    percent_capable,
+    sample_population,
+    stack,
+)
 from .database import Database, MuscleGroup, load_database
-from .errors import AgentSpecError, Problem, RangeWarning, SassError, UnknownNameError, WorkbookError
+from .errors import (
+    AgentSpecError,
+    Problem,
+    RangeWarning,
+    SassError,
+    UnknownNameError,
+    WorkbookError,
+)
 from .paths import default_data_dir
 
 __all__ = [

@@ -22,7 +22,7 @@ from statistics import NormalDist
 
 import numpy as np
 
-from .database import COMBOS, Curve, Database, Grid, MuscleGroup, load_database
+from .database import COMBOS, Curve, Database, MuscleGroup, load_database
 from .errors import AgentSpecError, RangeWarning, UnknownNameError
 from .schema import AGE_GROUPS, HANDS, SEXES
 from .strength import G, curve_shape, grid_eval, passive_moment, velocity_factor
@@ -90,7 +90,8 @@ class Agent:
     db: Database
     name: np.ndarray  # str
     sex: np.ndarray  # "M" / "F"
-    stature_z: np.ndarray
+    stature: np.ndarray  # [m]
+    mass: np.ndarray  # [kg]
     strength_z: np.ndarray
     age_group: np.ndarray
     hand: np.ndarray
@@ -108,32 +109,35 @@ class Agent:
     def __getitem__(self, index) -> Agent:
         return replace(
             self,
-            **{f: getattr(self, f)[index] for f in ("name", "sex", "stature_z", "strength_z",
-                                                     "age_group", "hand")},
-            residual=self.residual[index], multiplier=self.multiplier[index],
+            **{
+                f: getattr(self, f)[index]
+                for f in ("name", "sex", "stature", "mass", "strength_z", "age_group", "hand")
+            },
+            residual=self.residual[index],
+            multiplier=self.multiplier[index],
         )
 
     # -- anthropometry ---------------------------------------------------------------------
-    def _body(self, what: str, z) -> np.ndarray:
-        mean = np.where(self.sex == "F", self.db.body["F"][f"{what}_mean"],
-                        self.db.body["M"][f"{what}_mean"])
-        sd = np.where(self.sex == "F", self.db.body["F"][f"{what}_sd"],
-                      self.db.body["M"][f"{what}_sd"])
-        return mean + z * sd
-
     @property
     def stature_m(self) -> np.ndarray:
-        """Stature [m]: the sex's ANSUR II mean + z·SD."""
-        return self._body("stature", self.stature_z)
+        """Stature [m]."""
+        return self.stature
 
     @property
     def mass_kg(self) -> np.ndarray:
-        """Body mass [kg]: the sex's ANSUR II mean + z·SD."""
-        return self._body("mass", self.stature_z)
+        """Body mass [kg]."""
+        return self.mass
 
     @property
     def stature_percentile(self) -> np.ndarray:
-        return 100.0 * _ndtr(self.stature_z)
+        """Percentile of the stature within the agent's sex (ANSUR II normal model)."""
+        m = np.where(
+            self.sex == "F", self.db.body["F"]["stature_mean"], self.db.body["M"]["stature_mean"]
+        )
+        sd = np.where(
+            self.sex == "F", self.db.body["F"]["stature_sd"], self.db.body["M"]["stature_sd"]
+        )
+        return 100.0 * _ndtr((self.stature - m) / sd)
 
     @property
     def strength_percentile(self) -> np.ndarray:
@@ -142,8 +146,9 @@ class Agent:
     # -- state ----------------------------------------------------------------------------
     def with_fatigue(self, residual) -> Agent:
         """A copy whose residual capacity per muscle group is ``residual`` (..., n_groups)."""
-        r = np.broadcast_to(np.asarray(residual, dtype=float),
-                            (*self.shape, len(self.db.groups))).copy()
+        r = np.broadcast_to(
+            np.asarray(residual, dtype=float), (*self.shape, len(self.db.groups))
+        ).copy()
         if np.any((r < 0) | (r > 1)):
             raise ValueError("residual capacity must lie in [0, 1]")
         return replace(self, residual=r)
@@ -163,8 +168,17 @@ class Agent:
         }
 
     # -- strength -------------------------------------------------------------------------
-    def strength(self, dof: str, direction: str, q, qdot=None, *, side: str = "right",
-                 dofs: tuple[str, ...] | None = None, warn: bool = True) -> Strength:
+    def strength(
+        self,
+        dof: str,
+        direction: str,
+        q,
+        qdot=None,
+        *,
+        side: str = "right",
+        dofs: tuple[str, ...] | None = None,
+        warn: bool = True,
+    ) -> Strength:
         """Strength of one muscle group in posture ``q``.
 
         Parameters
@@ -205,8 +219,14 @@ class Agent:
         sex = np.broadcast_to(self.sex, shape)
         age = np.broadcast_to(self.age_group, shape)
         mgh = np.broadcast_to(self.mass_kg * G * self.stature_m, shape)
-        mgh50 = np.where(sex == "F", db.body["F"]["mass_mean"] * db.body["F"]["stature_mean"],
-                         db.body["M"]["mass_mean"] * db.body["M"]["stature_mean"]) * G
+        mgh50 = (
+            np.where(
+                sex == "F",
+                db.body["F"]["mass_mean"] * db.body["F"]["stature_mean"],
+                db.body["M"]["mass_mean"] * db.body["M"]["stature_mean"],
+            )
+            * G
+        )
         z = np.broadcast_to(self.strength_z, shape)
         mean = np.zeros(shape)
         sd = np.zeros(shape)
@@ -221,10 +241,12 @@ class Agent:
                 shp = curve_shape(theta, m.c2, m.c3, m.shape == "gaussian")
                 mu, sig = m.c1 * shp, m.c1_sd * shp  # per unit m·g·h
             else:
-                mu, c = grid_eval(m.own, m.nb, m.tau, theta, angle(m.neighbour) if m.neighbour
-                                  else 0.0)
-                sig, _ = grid_eval(m.own, m.nb, m.sd, theta, angle(m.neighbour) if m.neighbour
-                                   else 0.0)
+                mu, c = grid_eval(
+                    m.own, m.nb, m.tau, theta, angle(m.neighbour) if m.neighbour else 0.0
+                )
+                sig, _ = grid_eval(
+                    m.own, m.nb, m.sd, theta, angle(m.neighbour) if m.neighbour else 0.0
+                )
                 clamped = clamped | (c & mask)
             mean = np.where(mask, res.factor * mu, mean)
             sd = np.where(mask, res.factor * sig, sd)
@@ -241,8 +263,11 @@ class Agent:
         person = np.maximum(mean + z * sd, 1e-3 * mean)  # a percentile never makes strength < 0
         capacity = np.broadcast_to(self.residual[..., gi] * self.multiplier[..., gi], shape)
         if warn and np.any(clamped):
-            warnings.warn(f"{g.name}: an angle outside the table's range was clamped to its "
-                          "edge", RangeWarning, stacklevel=2)
+            warnings.warn(
+                f"{g.name}: an angle outside the table's range was clamped to its edge",
+                RangeWarning,
+                stacklevel=2,
+            )
         return Strength(
             tau_max=person * own_scale * posture * capacity,
             mean=mean * pop_scale * posture,
@@ -304,8 +329,14 @@ def make_agent(
     fatigue: float = 0.0,
     multipliers: dict[str, float] | None = None,
     name: str | None = None,
+    stature_m: float | None = None,
+    mass_kg: float | None = None,
 ) -> Agent:
-    """One agent from keyword parameters; see the module docstring for what each scales."""
+    """One agent from keyword parameters; see the module docstring for what each scales.
+
+    ``stature_m`` and ``mass_kg``, when given, replace the percentile's stature and mass (for a
+    measured subject).
+    """
     db = db or load_database()
     sex = SEX_WORDS.get(str(sex).lower(), sex)
     if sex not in SEXES:
@@ -320,26 +351,50 @@ def make_agent(
     mult = np.ones(len(names))
     for key, v in (multipliers or {}).items():
         if key not in names:
-            raise AgentSpecError(f"unknown muscle group {key!r}; expected one of "
-                                 f"{', '.join(names)}")
+            raise AgentSpecError(
+                f"unknown muscle group {key!r}; expected one of {', '.join(names)}"
+            )
         if not v > 0:
             raise AgentSpecError(f"multiplier {key}={v:g} must be greater than 0")
         mult[names.index(key)] = v
     zs = z_score(stature_pct if stature_pct is not None else percentile)
     zf = z_score(strength_pct if strength_pct is not None else percentile)
+    body = db.body[sex]
+    stature = body["stature_mean"] + zs * body["stature_sd"] if stature_m is None else stature_m
+    mass = body["mass_mean"] + zs * body["mass_sd"] if mass_kg is None else mass_kg
+    if not (stature > 0 and mass > 0):
+        raise AgentSpecError(f"stature {stature:g} m and mass {mass:g} kg must be positive")
     label = name or f"{'female' if sex == 'F' else 'male'}:{percentile:g}"
-    return Agent(db, np.array(label), np.array(sex), zs, zf, np.array(age), np.array(hand),
-                 np.full(len(names), 1.0 - fatigue), mult)
+    return Agent(
+        db,
+        np.array(label),
+        np.array(sex),
+        np.array(float(stature)),
+        np.array(float(mass)),
+        zf,
+        np.array(age),
+        np.array(hand),
+        np.full(len(names), 1.0 - fatigue),
+        mult,
+    )
 
 
-SPEC_KEYS = {"age", "hand", "fatigue", "stature_pct", "strength_pct", "name"}
+SPEC_KEYS = {"age", "hand", "fatigue", "stature_pct", "strength_pct", "name", "stature", "mass"}
+_NUMERIC = {
+    "fatigue": "fatigue",
+    "stature_pct": "stature_pct",
+    "strength_pct": "strength_pct",
+    "stature": "stature_m",
+    "mass": "mass_kg",
+}
 
 
 def agent_from_spec(spec: str, db: Database | None = None) -> Agent:
     """An agent from ``SEX:PERCENTILE[,key=value...]`` or ``NAME[,key=value...]``.
 
     Keys: ``age`` (18-25, 55-65, >65), ``hand`` (right, left), ``fatigue`` (fatigued fraction in
-    [0, 1]), ``stature_pct``, ``strength_pct``, and ``<dof>_<direction>`` for a muscle-group
+    [0, 1]), ``stature_pct``, ``strength_pct``, ``stature`` [m], ``mass`` [kg], and
+    ``<dof>_<direction>`` for a muscle-group
     multiplier (``elbow_flexion=1.2``). ``NAME`` is a row of the ``agents`` sheet.
 
     Examples
@@ -358,17 +413,25 @@ def agent_from_spec(spec: str, db: Database | None = None) -> Agent:
             kw.update(sex=SEX_WORDS[sex.lower()], percentile=float(pct))
         except ValueError:
             raise AgentSpecError(f"agent {spec!r}: percentile {pct!r} is not a number") from None
-        kw["name"] = head
+        kw["name"] = spec
     elif head in db.agents:
         row = db.agents[head]
-        kw.update(sex=row["sex"], percentile=row["percentile"], age=row["age_group"],
-                  hand=row["hand"], fatigue=row["fatigue"], name=head,
-                  multipliers=dict(row["multipliers"]),
-                  stature_pct=row.get("stature_percentile"),
-                  strength_pct=row.get("strength_percentile"))
+        kw.update(
+            sex=row["sex"],
+            percentile=row["percentile"],
+            age=row["age_group"],
+            hand=row["hand"],
+            fatigue=row["fatigue"],
+            name=spec,
+            multipliers=dict(row["multipliers"]),
+            stature_pct=row.get("stature_percentile"),
+            strength_pct=row.get("strength_percentile"),
+        )
     else:
-        raise AgentSpecError(f"agent {spec!r}: expected SEX:PERCENTILE (e.g. female:5) or a "
-                             f"name of the agents sheet ({', '.join(db.agents)})")
+        raise AgentSpecError(
+            f"agent {spec!r}: expected SEX:PERCENTILE (e.g. female:5) or a "
+            f"name of the agents sheet ({', '.join(db.agents)})"
+        )
     groups = {g.name for g in db.groups}
     for pair in pairs:
         key, eq, value = pair.partition("=")
@@ -377,7 +440,7 @@ def agent_from_spec(spec: str, db: Database | None = None) -> Agent:
             raise AgentSpecError(f"agent {spec!r}: {pair!r} is not key=value")
         if key in ("age", "hand", "name"):
             kw[key] = value
-        elif key in ("fatigue", "stature_pct", "strength_pct") or key in groups:
+        elif key in _NUMERIC or key in groups:
             try:
                 x = float(value)
             except ValueError:
@@ -385,11 +448,13 @@ def agent_from_spec(spec: str, db: Database | None = None) -> Agent:
             if key in groups:
                 kw.setdefault("multipliers", {})[key] = x
             else:
-                kw[key] = x
+                kw[_NUMERIC[key]] = x
         else:
-            raise AgentSpecError(f"agent {spec!r}: unknown key {key!r}; expected one of "
-                                 f"{', '.join(sorted(SPEC_KEYS))} or a muscle group "
-                                 "(e.g. elbow_flexion)")
+            raise AgentSpecError(
+                f"agent {spec!r}: unknown key {key!r}; expected one of "
+                f"{', '.join(sorted(SPEC_KEYS))} or a muscle group "
+                "(e.g. elbow_flexion)"
+            )
     try:
         return make_agent(db, **kw)
     except AgentSpecError as exc:
@@ -401,8 +466,17 @@ def stack(agents: list[Agent]) -> Agent:
     if not agents:
         raise ValueError("stack() needs at least one agent")
     db = agents[0].db
-    fields = ("name", "sex", "stature_z", "strength_z", "age_group", "hand", "residual",
-              "multiplier")
+    fields = (
+        "name",
+        "sex",
+        "stature",
+        "mass",
+        "strength_z",
+        "age_group",
+        "hand",
+        "residual",
+        "multiplier",
+    )
     return Agent(db, **{f: np.stack([np.asarray(getattr(a, f)) for a in agents]) for f in fields})
 
 
@@ -431,9 +505,25 @@ def sample_population(
             raise AgentSpecError(f"age {a!r}; expected one of {', '.join(AGE_GROUPS)}")
     sex = rng.choice(np.array(sexes), n)
     left = rng.random(n) < np.where(sex == "F", LEFT_HANDED["F"], LEFT_HANDED["M"])
+    zs = rng.standard_normal(n)
+
+    def body(what):
+        return np.where(
+            sex == "F",
+            db.body["F"][f"{what}_mean"] + zs * db.body["F"][f"{what}_sd"],
+            db.body["M"][f"{what}_mean"] + zs * db.body["M"][f"{what}_sd"],
+        )
+
     k = len(db.groups)
     return Agent(
-        db, np.array([f"sample{i}" for i in range(n)]), sex, rng.standard_normal(n),
-        rng.standard_normal(n), rng.choice(np.array(ages), n), np.where(left, "left", "right"),
-        np.ones((n, k)), np.ones((n, k)),
+        db,
+        np.array([f"sample{i}" for i in range(n)]),
+        sex,
+        body("stature"),
+        body("mass"),
+        rng.standard_normal(n),
+        rng.choice(np.array(ages), n),
+        np.where(left, "left", "right"),
+        np.ones((n, k)),
+        np.ones((n, k)),
     )

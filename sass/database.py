@@ -158,8 +158,14 @@ def workbook_paths(folder: str | Path | None = None, overrides=()) -> dict[str, 
         p = Path(p)
         if p.name not in WORKBOOKS:
             raise WorkbookError(
-                [Problem(p.name, "", "", f"not a database workbook; expected one of "
-                         f"{', '.join(WORKBOOKS)}")]
+                [
+                    Problem(
+                        p.name,
+                        "",
+                        "",
+                        f"not a database workbook; expected one of {', '.join(WORKBOOKS)}",
+                    )
+                ]
             )
         paths[p.name] = p
     return paths
@@ -231,20 +237,34 @@ class _Builder:
         table = self.t[book][sheet]
         for i, row in enumerate(table.rows):
             if "source" in row and row["source"] not in self.sources[book]:
-                self.bad(table, i, "source", f"unknown source key {row['source']!r}; expected "
-                         f"a key of the sources sheet ({', '.join(sorted(self.sources[book]))})")
+                self.bad(
+                    table,
+                    i,
+                    "source",
+                    f"unknown source key {row['source']!r}; expected "
+                    f"a key of the sources sheet ({', '.join(sorted(self.sources[book]))})",
+                )
             yield table, i, row
 
     def group_of(self, table, i, row) -> str | None:
         key = f"{row['dof']}_{row['direction']}"
         if row["dof"] not in self.dofs:
-            self.bad(table, i, "dof", f"unknown DOF {row['dof']!r}; expected one of "
-                     f"{', '.join(self.dofs)}")
+            self.bad(
+                table,
+                i,
+                "dof",
+                f"unknown DOF {row['dof']!r}; expected one of {', '.join(self.dofs)}",
+            )
             return None
         if key not in self.group_names:
             known = [g.direction for g in self.groups if g.dof == row["dof"]]
-            self.bad(table, i, "direction", f"unknown muscle group {row['direction']!r} of "
-                     f"{row['dof']}; expected one of {', '.join(known)}")
+            self.bad(
+                table,
+                i,
+                "direction",
+                f"unknown muscle group {row['direction']!r} of "
+                f"{row['dof']}; expected one of {', '.join(known)}",
+            )
             return None
         return key
 
@@ -261,11 +281,18 @@ class _Builder:
         groups, by_dof = [], defaultdict(list)
         for table, i, r in self.rows(S, "muscle_groups"):
             if r["dof"] not in motion:
-                self.bad(table, i, "dof", f"unknown DOF {r['dof']!r}; expected one of "
-                         f"{', '.join(dofs)}")
+                self.bad(
+                    table, i, "dof", f"unknown DOF {r['dof']!r}; expected one of {', '.join(dofs)}"
+                )
                 continue
-            g = MuscleGroup(r["dof"], r["direction"], 1 if r["torque_sign"] == "+" else -1,
-                            r["fatigue_region"], r["model"], r["lateral"] == "yes")
+            g = MuscleGroup(
+                r["dof"],
+                r["direction"],
+                1 if r["torque_sign"] == "+" else -1,
+                r["fatigue_region"],
+                r["model"],
+                r["lateral"] == "yes",
+            )
             by_dof[g.dof].append((g, table, i))
             groups.append(g)
         for dof in dofs:
@@ -273,13 +300,24 @@ class _Builder:
             if len(gs) != 2:
                 table = self.t[S]["muscle_groups"]
                 cell = table.cells[gs[-1][2]]["dof"] if gs else "A1"
-                self.problems.append(Problem(table.file, table.sheet, cell,
-                                             f"DOF {dof!r} has {len(gs)} muscle groups; expected "
-                                             "exactly two, one of each torque sign"))
+                self.problems.append(
+                    Problem(
+                        table.file,
+                        table.sheet,
+                        cell,
+                        f"DOF {dof!r} has {len(gs)} muscle groups; expected "
+                        "exactly two, one of each torque sign",
+                    )
+                )
             elif gs[0][0].sign == gs[1][0].sign:
                 g, table, i = gs[1]
-                self.bad(table, i, "torque_sign", f"both muscle groups of {dof!r} have torque "
-                         f"sign {'+' if g.sign > 0 else '-'}; expected one + and one -")
+                self.bad(
+                    table,
+                    i,
+                    "torque_sign",
+                    f"both muscle groups of {dof!r} have torque "
+                    f"sign {'+' if g.sign > 0 else '-'}; expected one + and one -",
+                )
         self.groups = tuple(groups)
         self.group_names = {g.name for g in groups}
 
@@ -290,10 +328,15 @@ class _Builder:
                 continue
             combo = (r["sex"], r["age_group"])
             if combo in curves[key]:
-                self.bad(table, i, "sex", f"a second curve row for {key}, {combo[0]}, "
-                         f"{combo[1]}; expected one")
-            curves[key][combo] = Curve(r["shape"], r["c1"], r["c1_sd"], r["c2"], r["c3"], r["c4"],
-                                       r["c5"], r["c6"])
+                self.bad(
+                    table,
+                    i,
+                    "sex",
+                    f"a second curve row for {key}, {combo[0]}, {combo[1]}; expected one",
+                )
+            curves[key][combo] = Curve(
+                r["shape"], r["c1"], r["c1_sd"], r["c2"], r["c3"], r["c4"], r["c5"], r["c6"]
+            )
         grids = self.grids()
         sex_f = self.keyed(S, "sex_factors", lambda r: "female_to_male")
         age_f = {}
@@ -303,12 +346,15 @@ class _Builder:
                 age_f[(key, r["sex"], r["age_group"])] = r["factor"]
         resolved = {}
         mg = self.t[S]["muscle_groups"]
-        for j, g in enumerate(self.groups):
+        for g in self.groups:
             for sex, age in COMBOS:
                 res = self.resolve(g, sex, age, curves.get(g.name, {}), grids, sex_f, age_f)
                 if isinstance(res, str):
-                    row = next(k for k, r in enumerate(mg.rows)
-                               if r["dof"] == g.dof and r["direction"] == g.direction)
+                    row = next(
+                        k
+                        for k, r in enumerate(mg.rows)
+                        if r["dof"] == g.dof and r["direction"] == g.direction
+                    )
                     self.bad(mg, row, "model", res)
                     break
                 resolved[(g.name, sex, age)] = res
@@ -319,8 +365,13 @@ class _Builder:
             if key is None:
                 continue
             if r["neighbour"] not in self.dofs or r["neighbour"] == r["dof"]:
-                self.bad(table, i, "neighbour", f"unknown neighbour DOF {r['neighbour']!r}; "
-                         f"expected another DOF of {', '.join(self.dofs)}")
+                self.bad(
+                    table,
+                    i,
+                    "neighbour",
+                    f"unknown neighbour DOF {r['neighbour']!r}; "
+                    f"expected another DOF of {', '.join(self.dofs)}",
+                )
                 continue
             pts[(key, r["neighbour"])].append((r["neighbour_angle"], r["factor"], table, i))
         for (key, nb), rows in pts.items():
@@ -353,39 +404,64 @@ class _Builder:
             if sex not in body:
                 t = self.t[A]["stature_mass"]
                 self.problems.append(Problem(t.file, t.sheet, "A1", f"no row for sex {sex!r}"))
-        lengths = {(r["measure"], r["sex"]): r["fraction"]
-                   for _, _, r in self.rows(A, "segment_lengths")}
+        lengths = {
+            (r["measure"], r["sex"]): r["fraction"] for _, _, r in self.rows(A, "segment_lengths")
+        }
         inertia = {(r["segment"], r["sex"]): r for _, _, r in self.rows(A, "segment_inertia")}
         rom = {}
         for table, i, r in self.rows(A, "rom"):
             if r["dof"] not in self.dofs:
-                self.bad(table, i, "dof", f"unknown DOF {r['dof']!r}; expected one of "
-                         f"{', '.join(self.dofs)}")
+                self.bad(
+                    table,
+                    i,
+                    "dof",
+                    f"unknown DOF {r['dof']!r}; expected one of {', '.join(self.dofs)}",
+                )
             elif r["lower"] >= r["upper"]:
-                self.bad(table, i, "upper", f"upper {math.degrees(r['upper']):g} deg must "
-                         f"exceed lower {math.degrees(r['lower']):g} deg")
+                self.bad(
+                    table,
+                    i,
+                    "upper",
+                    f"upper {math.degrees(r['upper']):g} deg must "
+                    f"exceed lower {math.degrees(r['lower']):g} deg",
+                )
             else:
                 rom[r["dof"]] = (r["lower"], r["upper"])
         for dof in self.dofs:
             if dof not in rom:
                 t = self.t[A]["rom"]
-                self.problems.append(Problem(t.file, t.sheet, "A1", f"no range of motion for "
-                                             f"DOF {dof!r}"))
+                self.problems.append(
+                    Problem(t.file, t.sheet, "A1", f"no range of motion for DOF {dof!r}")
+                )
 
         F = "fatigue.xlsx"
-        fatigue = {(r["region"], r["sex"]): (r["F"], r["R"], r["r"] if r["r"] else 15.0)
-                   for _, _, r in self.rows(F, "three_compartment")}
-        for j, g in enumerate(self.groups):
+        fatigue = {
+            (r["region"], r["sex"]): (r["F"], r["R"], r["r"] if r["r"] else 15.0)
+            for _, _, r in self.rows(F, "three_compartment")
+        }
+        for g in self.groups:
             for sex in SEXES:
-                if (g.fatigue_region, sex) not in fatigue and (g.fatigue_region, "any") not in fatigue:
-                    row = next(k for k, r in enumerate(mg.rows)
-                               if r["dof"] == g.dof and r["direction"] == g.direction)
-                    self.bad(mg, row, "fatigue_region", f"fatigue region {g.fatigue_region!r} "
-                             f"has no row for sex {sex} or 'any' in fatigue.xlsx!"
-                             "three_compartment")
+                if (g.fatigue_region, sex) not in fatigue and (
+                    g.fatigue_region,
+                    "any",
+                ) not in fatigue:
+                    row = next(
+                        k
+                        for k, r in enumerate(mg.rows)
+                        if r["dof"] == g.dof and r["direction"] == g.direction
+                    )
+                    self.bad(
+                        mg,
+                        row,
+                        "fatigue_region",
+                        f"fatigue region {g.fatigue_region!r} "
+                        f"has no row for sex {sex} or 'any' in fatigue.xlsx!"
+                        "three_compartment",
+                    )
                     break
-        endurance = {r["region"]: (r["b0"], r["b1"], r["r2"])
-                     for _, _, r in self.rows(F, "endurance")}
+        endurance = {
+            r["region"]: (r["b0"], r["b1"], r["r2"]) for _, _, r in self.rows(F, "endurance")
+        }
         agents = self.agents()
         counts = {
             "DOFs": len(self.dofs),
@@ -397,12 +473,24 @@ class _Builder:
             "sources": sum(len(v) for v in self.sources.values()),
         }
         return Database(
-            folder=next(iter(paths.values())).parent, files=dict(paths), dofs=self.dofs,
-            positive_motion=motion, groups=self.groups, resolved=resolved,
-            neighbours={k: tuple(v) for k, v in neighbours.items()}, handedness=hand,
-            passive={k: tuple(v) for k, v in passive.items()}, paper1990=paper, body=body,
-            segment_lengths=lengths, segment_inertia=inertia, rom=rom, fatigue=fatigue,
-            endurance=endurance, agents=agents, counts=counts,
+            folder=next(iter(paths.values())).parent,
+            files=dict(paths),
+            dofs=self.dofs,
+            positive_motion=motion,
+            groups=self.groups,
+            resolved=resolved,
+            neighbours={k: tuple(v) for k, v in neighbours.items()},
+            handedness=hand,
+            passive={k: tuple(v) for k, v in passive.items()},
+            paper1990=paper,
+            body=body,
+            segment_lengths=lengths,
+            segment_inertia=inertia,
+            rom=rom,
+            fatigue=fatigue,
+            endurance=endurance,
+            agents=agents,
+            counts=counts,
         )
 
     def keyed(self, book, sheet, column):
@@ -418,13 +506,23 @@ class _Builder:
         for k in range(1, len(values)):
             table, i = rows[k][-2], rows[k][-1]
             if values[k] == values[k - 1]:
-                self.bad(table, i, column, f"duplicate grid point {math.degrees(values[k]):g} "
-                         "deg; expected each angle once")
+                self.bad(
+                    table,
+                    i,
+                    column,
+                    f"duplicate grid point {math.degrees(values[k]):g} "
+                    "deg; expected each angle once",
+                )
                 return True
             if values[k] < values[k - 1]:
-                self.bad(table, i, column, f"grid axis not sorted: "
-                         f"{math.degrees(values[k]):g} deg after "
-                         f"{math.degrees(values[k - 1]):g} deg; expected increasing angles")
+                self.bad(
+                    table,
+                    i,
+                    column,
+                    f"grid axis not sorted: "
+                    f"{math.degrees(values[k]):g} deg after "
+                    f"{math.degrees(values[k - 1]):g} deg; expected increasing angles",
+                )
                 return True
         return False
 
@@ -437,26 +535,39 @@ class _Builder:
                 continue
             nb = r["neighbour"]
             if nb is not None and (nb not in self.dofs or nb == r["dof"]):
-                self.bad(table, i, "neighbour", f"unknown neighbour DOF {nb!r}; expected "
-                         f"another DOF of {', '.join(self.dofs)}, or empty")
+                self.bad(
+                    table,
+                    i,
+                    "neighbour",
+                    f"unknown neighbour DOF {nb!r}; expected "
+                    f"another DOF of {', '.join(self.dofs)}, or empty",
+                )
                 continue
             if nb is not None and r["neighbour_angle"] is None:
                 self.bad(table, i, "neighbour_angle", "empty cell; a neighbour needs its angle")
                 continue
-            sd = r["sd"] if r["sd"] is not None else (
-                r["cv"] * r["tau"] if r.get("cv") is not None else None)
+            sd = (
+                r["sd"]
+                if r["sd"] is not None
+                else (r["cv"] * r["tau"] if r.get("cv") is not None else None)
+            )
             if sd is None:
                 self.bad(table, i, "sd", "empty cell; expected sd_Nm or cv_ratio")
                 continue
             blocks[(r["table"], key, r["sex"], r["age_group"])].append(
-                (nb, r["neighbour_angle"] or 0.0, r["angle"], r["tau"], sd, table, i))
+                (nb, r["neighbour_angle"] or 0.0, r["angle"], r["tau"], sd, table, i)
+            )
         out = defaultdict(dict)
-        for (name, key, sex, age), rows in blocks.items():
+        for (name, _key, sex, age), rows in blocks.items():
             nbs = {nb for nb, *_ in rows}
             if len(nbs) > 1:
                 table, i = rows[-1][-2], rows[-1][-1]
-                self.bad(table, i, "neighbour", f"grid {name!r} mixes neighbours "
-                         f"{sorted(map(str, nbs))}; expected one")
+                self.bad(
+                    table,
+                    i,
+                    "neighbour",
+                    f"grid {name!r} mixes neighbours {sorted(map(str, nbs))}; expected one",
+                )
                 continue
             nb_axis = sorted({a for _, a, *_ in rows})
             own, tau, sd, bad = None, [], [], False
@@ -470,15 +581,21 @@ class _Builder:
                     own = angles
                 elif angles != own:
                     table, i = block[-1][-2], block[-1][-1]
-                    self.bad(table, i, "angle", f"grid {name!r} is not a full rectangle: its "
-                             "own-angle axis differs between neighbour angles")
+                    self.bad(
+                        table,
+                        i,
+                        "angle",
+                        f"grid {name!r} is not a full rectangle: its "
+                        "own-angle axis differs between neighbour angles",
+                    )
                     bad = True
                     break
                 tau.append([r[3] for r in block])
                 sd.append([r[4] for r in block])
             if not bad:
-                out[name][(sex, age)] = Grid(name, next(iter(nbs)), _ro(own), _ro(nb_axis),
-                                             _ro(tau), _ro(sd))
+                out[name][(sex, age)] = Grid(
+                    name, next(iter(nbs)), _ro(own), _ro(nb_axis), _ro(tau), _ro(sd)
+                )
         return out
 
     def resolve(self, g, sex, age, curves, grids, sex_f, age_f) -> Resolved | str:
@@ -500,8 +617,10 @@ class _Builder:
                     if a == "18-25" and age != "18-25":
                         af = age_f.get((g.name, sex, age))
                         if af is None:
-                            return None, (f"{g.name}: no data for {sex} {age} and no "
-                                          "age_factors row to derive it from 18-25")
+                            return None, (
+                                f"{g.name}: no data for {sex} {age} and no "
+                                "age_factors row to derive it from 18-25"
+                            )
                         factor *= af
                     return table[(alt_sex, a)], factor
             return None, f"{g.name}: no data for {sex} {age}"
@@ -512,8 +631,10 @@ class _Builder:
         elif g.model in grids:
             model, factor = find(grids[g.model])
         else:
-            return (f"model {g.model!r} of {g.name} is neither 'curve' nor a table of the "
-                    f"grids sheet ({', '.join(sorted(grids)) or 'none'})")
+            return (
+                f"model {g.model!r} of {g.name} is neither 'curve' nor a table of the "
+                f"grids sheet ({', '.join(sorted(grids)) or 'none'})"
+            )
         if model is None:
             return factor
         return Resolved(model, factor, velocity if isinstance(velocity, Curve) else None)
@@ -528,11 +649,16 @@ class _Builder:
                 if name in self.group_names:
                     mult_cols[head] = name
                     continue
-            self.problems.append(Problem(table.file, table.sheet, table.cells[0].get(head, "1")
-                                         if table.cells else "1",
-                                         f"column {head!r} is not a muscle group multiplier; "
-                                         f"expected <group>_ratio with group one of "
-                                         f"{', '.join(sorted(self.group_names))}"))
+            self.problems.append(
+                Problem(
+                    table.file,
+                    table.sheet,
+                    table.cells[0].get(head, "1") if table.cells else "1",
+                    f"column {head!r} is not a muscle group multiplier; "
+                    f"expected <group>_ratio with group one of "
+                    f"{', '.join(sorted(self.group_names))}",
+                )
+            )
         out = {}
         for table, i, r in self.rows(G, "agents"):
             for c in ("percentile", "stature_percentile", "strength_percentile"):
@@ -554,8 +680,10 @@ class _Builder:
                 mult[g] = v
             if r["name"] in out:
                 self.bad(table, i, "name", f"agent {r['name']!r} is defined twice")
-            out[r["name"]] = {**{k: v for k, v in r.items() if k not in mult_cols},
-                              "multipliers": mult}
+            out[r["name"]] = {
+                **{k: v for k, v in r.items() if k not in mult_cols},
+                "multipliers": mult,
+            }
         return out
 
 

@@ -62,7 +62,7 @@ def endurance_time(target, F, R, r=15.0, *, dt: float = 0.01, t_max: float = 360
     shape = np.broadcast_shapes(target.shape, np.shape(F), np.shape(R))
     state = FatigueState.rested(shape)
     et = np.full(shape, np.inf)
-    for k in range(1, int(round(t_max / dt)) + 1):
+    for k in range(1, round(t_max / dt) + 1):
         state = step(state, target, F, R, r, dt)
         failed = (state.active + state.resting < target) & np.isinf(et)
         et = np.where(failed, k * dt, et)

@@ -11,8 +11,9 @@ import numpy as np
 from .agent import Agent
 
 
-def strength_curves(agent: Agent, dof: str, q: np.ndarray, path: str | Path,
-                    n_lines: int = 3) -> Path:
+def strength_curves(
+    agent: Agent, dof: str, q: np.ndarray, path: str | Path, n_lines: int = 3
+) -> Path:
     """Plot both muscle groups of ``dof`` over its range of motion and save to ``path``.
 
     Where a group's strength depends on a neighbouring DOF, one line is drawn for each of
@@ -48,13 +49,16 @@ def strength_curves(agent: Agent, dof: str, q: np.ndarray, path: str | Path,
                 Q[:, db.dof_index(nb)] = a
                 label += f", {nb} {np.degrees(a):.0f}°"
             tau = agent.tau_max(g.dof, g.direction, Q, warn=False)
-            ax.plot(np.degrees(theta), tau, styles[k % 4], color=colours[g.sign], label=label,
-                    lw=1.8)
+            ax.plot(
+                np.degrees(theta), tau, styles[k % 4], color=colours[g.sign], label=label, lw=1.8
+            )
     d = agent.describe()
     ax.set_xlabel(f"{dof} angle [deg]  (+ = {db.positive_motion[dof]})")
     ax.set_ylabel("maximum isometric torque τmax [N·m]")
-    ax.set_title(f"{dof.capitalize()} strength: {d['name']} ({d['sex']}, "
-                 f"{d['percentile']:g}th pct, {d['age']})")
+    ax.set_title(
+        f"{dof.capitalize()} strength: {d['name']} ({d['sex']}, "
+        f"{d['percentile']:g}th pct, {d['age']})"
+    )
     ax.set_xlim(np.degrees(lo), np.degrees(hi))
     ax.set_ylim(bottom=0)
     ax.grid(alpha=0.3)
@@ -62,8 +66,9 @@ def strength_curves(agent: Agent, dof: str, q: np.ndarray, path: str | Path,
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}-", suffix=path.suffix or ".png",
-                               dir=path.parent)
+    fd, tmp = tempfile.mkstemp(
+        prefix=f".{path.stem}-", suffix=path.suffix or ".png", dir=path.parent
+    )
     os.close(fd)
     try:
         fig.savefig(tmp)

@@ -32,21 +32,25 @@ def figure2_rows(agent: Agent, q: np.ndarray) -> tuple[str, list[dict]]:
         if getattr(res.model, "neighbour", None):
             deps.append(res.model.neighbour)
         posture = ", ".join(f"{d} {math.degrees(q[db.dof_index(d)]):.0f}" for d in deps)
-        rows.append({
-            "joint": g.dof,
-            "motion": g.direction,
-            "posture_deg": posture,
-            "tau_max_Nm": round(float(s.tau_max), 2),
-            "tau_max_ftlb": round(float(s.tau_max) / FT_LB, 2),
-            "mean_Nm": round(float(s.mean), 2),
-            "sd_Nm": round(float(s.sd), 2),
-            "percentile": round(float(agent.strength_percentile), 1),
-            "clamped": bool(s.clamped),
-        })
+        rows.append(
+            {
+                "joint": g.dof,
+                "motion": g.direction,
+                "posture_deg": posture,
+                "tau_max_Nm": round(float(s.tau_max), 2),
+                "tau_max_ftlb": round(float(s.tau_max) / FT_LB, 2),
+                "mean_Nm": round(float(s.mean), 2),
+                "sd_Nm": round(float(s.sd), 2),
+                "percentile": round(float(agent.strength_percentile), 1),
+                "clamped": bool(s.clamped),
+            }
+        )
     d = agent.describe()
-    title = (f"SASS strength page: {d['name']} ({'female' if d['sex'] == 'F' else 'male'}, "
-             f"{d['percentile']:g}th percentile strength, age {d['age']}, {d['hand']}-handed, "
-             f"{d['stature_m']:.3f} m, {d['mass_kg']:.1f} kg)")
+    title = (
+        f"SASS strength page: {d['name']} ({'female' if d['sex'] == 'F' else 'male'}, "
+        f"{d['percentile']:g}th percentile strength, age {d['age']}, {d['hand']}-handed, "
+        f"{d['stature_m']:.3f} m, {d['mass_kg']:.1f} kg)"
+    )
     return title, rows
 
 
@@ -72,12 +76,15 @@ def render_table(title: str, rows: list[dict]) -> str:
     heads = list(rows[0])
     cells = [[_fmt(r[h]) for h in heads] for r in rows]
     width = [max(len(h), *(len(c[j]) for c in cells)) for j, h in enumerate(heads)]
-    numeric = [all(isinstance(r[h], int | float) and not isinstance(r[h], bool) for r in rows)
-               for h in heads]
+    numeric = [
+        all(isinstance(r[h], int | float) and not isinstance(r[h], bool) for r in rows)
+        for h in heads
+    ]
 
     def line(values):
-        return "  ".join(v.rjust(w) if n else v.ljust(w)
-                         for v, w, n in zip(values, width, numeric, strict=True)).rstrip()
+        return "  ".join(
+            v.rjust(w) if n else v.ljust(w) for v, w, n in zip(values, width, numeric, strict=True)
+        ).rstrip()
 
     rule = "  ".join("-" * w for w in width)
     return "\n".join([title, "", line(heads), rule, *(line(c) for c in cells)])

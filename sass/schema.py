@@ -135,7 +135,13 @@ STRENGTH = (
     ),
     Sheet(
         "sex_factors",
-        (text("dof"), text("direction"), num("female_to_male", "ratio", positive=True), SOURCE, NOTE),
+        (
+            text("dof"),
+            text("direction"),
+            num("female_to_male", "ratio", positive=True),
+            SOURCE,
+            NOTE,
+        ),
     ),
     Sheet(
         "age_factors",

@@ -34,7 +34,9 @@ class Table:
     def problem(self, i: int, column: str, message: str) -> Problem:
         """A problem at row ``i``'s cell of ``column`` (or the row's first cell)."""
         cells = self.cells[i]
-        return Problem(self.file, self.sheet, cells.get(column) or next(iter(cells.values())), message)
+        return Problem(
+            self.file, self.sheet, cells.get(column) or next(iter(cells.values())), message
+        )
 
 
 def _text(value: Any) -> str:
@@ -77,7 +79,7 @@ def _check(col: Column, value: Any, unit_factor: float) -> tuple[Any, str | None
         return x, f"{x:g} must be greater than 0"
     if col.nonnegative and x < 0:
         return x, f"{x:g} must not be negative"
-    if col.lo is not None and x < col.lo or col.hi is not None and x > col.hi:
+    if (col.lo is not None and x < col.lo) or (col.hi is not None and x > col.hi):
         return x, f"{x:g} is outside [{col.lo:g}, {col.hi:g}]"
     return x * unit_factor, None
 
@@ -94,7 +96,9 @@ def read_sheet(ws, file: str, schema: Sheet, problems: list[Problem]) -> Table:
     try:
         header = next(rows)
     except StopIteration:
-        problems.append(Problem(file, schema.name, "A1", "the sheet is empty; expected a header row"))
+        problems.append(
+            Problem(file, schema.name, "A1", "the sheet is empty; expected a header row")
+        )
         return Table(file, schema.name, (), ())
     kinds = {c.name: c.kind for c in schema.columns}
     where: dict[str, tuple[int, float]] = {}  # column name -> (index, unit factor)
@@ -113,8 +117,13 @@ def read_sheet(ws, file: str, schema: Sheet, problems: list[Problem]) -> Table:
         f = 1.0 if col.kind == "text" else factor(col.kind, unit)
         if f is None:
             problems.append(
-                Problem(file, schema.name, addr, f"header {head!r}: unit {unit!r} does not fit "
-                        f"{col.kind}; expected {name}_<unit> with unit one of {expected_units(col.kind)}")
+                Problem(
+                    file,
+                    schema.name,
+                    addr,
+                    f"header {head!r}: unit {unit!r} does not fit {col.kind}; expected "
+                    f"{name}_<unit> with unit one of {expected_units(col.kind)}",
+                )
             )
             continue
         if name in where:
@@ -124,7 +133,7 @@ def read_sheet(ws, file: str, schema: Sheet, problems: list[Problem]) -> Table:
     for col in schema.columns:
         if col.required and col.name not in where:
             want = col.name if col.kind == "text" else f"{col.name}_<{expected_units(col.kind)}>"
-            problems.append(Problem(file, schema.name, "1", f"missing column {want!r}"))
+            problems.append(Problem(file, schema.name, "A1", f"missing column {want!r}"))
     extra_at = {str(c.value).strip(): j for j, c in enumerate(header) if not _blank(c.value)}
     out, addrs = [], []
     for row_no, r in enumerate(rows, start=2):
@@ -152,7 +161,9 @@ def read_sheet(ws, file: str, schema: Sheet, problems: list[Problem]) -> Table:
     return Table(file, schema.name, tuple(out), tuple(addrs), tuple(extra))
 
 
-def read_workbook(path: Path, sheets: tuple[Sheet, ...], problems: list[Problem]) -> dict[str, Table]:
+def read_workbook(
+    path: Path, sheets: tuple[Sheet, ...], problems: list[Problem]
+) -> dict[str, Table]:
     """Read and validate every sheet of one workbook; a missing sheet is a problem.
 
     The workbook is opened read-only and its bytes are never written.
@@ -171,8 +182,13 @@ def read_workbook(path: Path, sheets: tuple[Sheet, ...], problems: list[Problem]
         for schema in sheets:
             if schema.name not in wb.sheetnames:
                 problems.append(
-                    Problem(file, schema.name, "", f"missing sheet {schema.name!r}; the workbook "
-                            f"has {', '.join(wb.sheetnames)}")
+                    Problem(
+                        file,
+                        schema.name,
+                        "",
+                        f"missing sheet {schema.name!r}; the workbook "
+                        f"has {', '.join(wb.sheetnames)}",
+                    )
                 )
                 continue
             tables[schema.name] = read_sheet(wb[schema.name], file, schema, problems)

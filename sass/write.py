@@ -62,7 +62,9 @@ def write_workbook(path: str | Path, sheets: Sequence[SheetData], readme: Sequen
             cell = ws.cell(row=1, column=j)
             cell.font, cell.fill = HEADER_FONT, HEADER_FILL
             cell.alignment = Alignment(horizontal="center")
-            longest = max([len(str(head))] + [len(str(r[j - 1])) for r in sheet.rows if j <= len(r)])
+            longest = max(
+                [len(str(head))] + [len(str(r[j - 1])) for r in sheet.rows if j <= len(r)]
+            )
             width = sheet.widths.get(head, min(max(10, longest + 2), 60))
             ws.column_dimensions[get_column_letter(j)].width = width
         ws.freeze_panes = "A2"

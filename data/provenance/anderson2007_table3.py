@@ -6,6 +6,7 @@ Read from the RBDL muscle addon arrays ``Anderson2007Table3Mean`` / ``Anderson20
 c5 (rad/s), c6 (-); each cell is (mean, sd).
 """
 
+# fmt: off
 # (joint, direction, sex, age): (c1, c2, c3, c4, c5, c6) as (mean, sd)
 TABLE3 = {
     ("hip", "extension", "M", "18-25"): ((0.161, 0.049), (0.958, 0.201), (0.932, 0.358), (1.578, 0.286), (3.19, 0.586), (0.242, 0.272)),
@@ -59,3 +60,4 @@ GYMNAST = {
     ("lumbar", "flexion"): (211.65, 19.2310, 0.0, 6.28319, 0.150907),
 }
 GYMNAST_SUBJECT = (69.6, 1.732)  # kg, m: one elite male gymnast, 21 y
+# fmt: on

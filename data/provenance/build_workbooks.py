@@ -50,163 +50,459 @@ def c4_c5(omega_max: float, tv_half: float) -> tuple[float, float]:
 D = math.radians
 
 SOURCES_STRENGTH = [
-    ("anderson2007", "Anderson DE, Madigan ML, Nussbaum MA", 2007,
-     "Maximum voluntary joint torque as a function of joint angle and angular velocity: model "
-     "development and application to the lower limb", "J Biomech 40(14):3105-3113", "Table 3",
-     "ORB-HD/rbdl-orb@0606f2cd:addons/muscle/Millard2016TorqueMuscle.cc"),
-    ("gymnast_rbdl", "Jackson MI (2010); Kentel BB, King MA, Mitchell SR (2011); assembled by "
-     "Millard M in RBDL", 2010, "The mechanics of the table contact phase of gymnastics vaulting "
-     "(PhD thesis, Loughborough); one elite male gymnast, 69.6 kg, 1.732 m",
-     "J Appl Biomech 27(4):345-354 (Kentel 2011)", "RBDL GymnastWholeBody[24][12]",
-     "ORB-HD/rbdl-orb@0606f2cd:addons/muscle/Millard2016TorqueMuscle.cc"),
-    ("tsunoda1993", "Tsunoda N, O'Hagan F, Sale DG, MacDougall JD", 1993,
-     "(elbow flexion strength curves, 18 M, 15 F; title as abstract PubMed 8477679)",
-     "Eur J Appl Physiol 66(3):235-239", "abstract: peak torque and angle; SD = SE*sqrt(n)", ""),
-    ("koski_mcgill1994", "McGill SM et al. (Koski as first author unconfirmed)", 1994,
-     "Dynamic shoulder flexion strength: for use in occupational risk analysis and clinical "
-     "assessment", "Clin Biomech", "abstract: static flexion at 0 and 45 deg", ""),
-    ("shoulder_ratio1985", "(authors unverified)", 1985,
-     "Isokinetic testing of shoulder strength: normal values", "Arch Phys Med Rehabil "
-     "66(6):384-386", "abstract: extension:flexion 5:4", ""),
-    ("shoulder_sex1989", "(authors unverified)", 1989,
-     "(peak isokinetic shoulder torque by sex, 20 M, 20 F)", "Clin Biomech, doi "
-     "10.1016/0268-0033(89)90046-6", "abstract: F about 50 % of M for all movements", ""),
-    ("lategan2003", "Lategan L, Kruger PE", 2003,
-     "(elbow flexor and extensor isokinetic strength, 199 young men)",
-     "Afr J Phys Health Educ Recreat Dance, special ed. 165-172",
-     "abstract: flexion/extension ratio 119 %", ""),
-    ("delp1996", "Delp SL, Grierson AE, Buchanan TS (attribution unverified)", 1996,
-     "(isometric wrist moments, 10 M)", "J Biomech 29:1371", "abstract: flexion 12.2 +- 3.7 at "
-     "40 deg flexion; extension 7.1 +- 2.1 flat from 30 deg flexion to 70 deg extension", ""),
-    ("wrist_sex2025", "(authors not read)", 2025, "Isokinetic strength profile of the wrist "
-     "muscles", "J Funct Morphol Kinesiol 10(4):377", "abstract: women/men 64.1 % absolute", ""),
-    ("kumar1995", "Kumar S et al. (unverified)", 1995, "Human trunk strength profile in flexion "
-     "and extension", "Spine 20(2):160-168", "abstract: females 60-70 % of males", ""),
-    ("ladelfa2017", "La Delfa NJ, Potvin JR", 2017, "The 'Arm Force Field' method to predict "
-     "manual arm strength", "Appl Ergon 59A:410-421", "CV = 0.277 (authors' code)",
-     "nladelfa/Arm-Force-Field: AFFinPython - v1.0.py"),
-    ("fuglmeyer1980", "Fugl-Meyer AR et al. (probable; unverified)", 1980,
-     "Isokinetic and static plantar flexion characteristics", "Eur J Appl Physiol",
-     "abstract: about 15 % lower with the knee flexed (n = 135)", ""),
-    ("plantar_mri", "(authors unverified)", 2024, "(MRI/DTI plantar-flexor architecture study, "
-     "9 M; PubMed 39577118)", "(journal unverified)", "abstract: 93.1 vs 154.4 N m, ratio 0.60",
-     ""),
-    ("und_mpt", "(author unverified)", 0, "(UND MPT scholarly project, commons.und.edu/pt-grad/"
-     "197)", "University of North Dakota", "flexed/extended 93.68 % (isokinetic)", ""),
-    ("guex2012", "Guex K et al. (probable; unverified)", 2012, "Influence of hip-flexion angle "
-     "on hamstrings isokinetic activity in sprinters", "J Athl Train 47(4):390",
-     "abstract: direction only", ""),
-    ("moon2013", "Moon J et al.", 2013, "The effect of shoulder flexion angles on the "
-     "recruitment of upper-extremity muscles during isometric contraction",
-     "(journal unverified)", "abstract: largest force at 75 deg shoulder flexion", ""),
-    ("riener_edrich1999", "Riener R, Edrich T", 1999, "(passive elastic joint moments of the "
-     "lower extremities; details unverified)", "J Biomech 32:539-544", "equations",
-     "rienerEdrich1999Passive*Moment MATLAB functions (secondary copy)"),
-    ("petersen1989", "Petersen P, Petrick M, Connor H, Conklin D", 1989, "Grip strength and "
-     "hand dominance: challenging the 10% rule", "Am J Occup Ther 43(7):444-447",
-     "abstract: right-handers +12.72 %, left-handers -0.08 %", ""),
-    ("elbow_hand", "(authors unverified)", 0, "Elbow flexion and forearm supination strength in "
-     "a healthy population (75 F, 75 M)", "(journal unverified)", "abstract: no dominance "
-     "effect; left-handers 8 % stronger on the right", ""),
-    ("maddux1989", "Maddux REC, Kibler WB, Uhl T", 1989, "(isokinetic shoulder strength, 21 M, "
-     "20 F)", "J Orthop Sports Phys Ther", "abstract: no dominant/non-dominant difference", ""),
-    ("danneskiold2009", "Danneskiold-Samsoe B et al.", 2009, "(isokinetic and isometric muscle "
-     "strength in a healthy population, ages 20-80)", "Acta Physiologica, doi "
-     "10.1111/j.1748-1716.2009.02022.x", "abstract: age declines", ""),
-    ("lee1990", "Lee P, Wei S, Zhao J, Badler NI", 1990, "Strength Guided Motion",
-     "Univ. of Pennsylvania tech. report MS-CIS-90-04", "Figure 2", "shared/seed"),
-    (MC, "this project", 2026, "Modelling choice: see the row's note for the reason",
-     "-", "-", ""),
+    (
+        "anderson2007",
+        "Anderson DE, Madigan ML, Nussbaum MA",
+        2007,
+        "Maximum voluntary joint torque as a function of joint angle and angular velocity: model "
+        "development and application to the lower limb",
+        "J Biomech 40(14):3105-3113",
+        "Table 3",
+        "ORB-HD/rbdl-orb@0606f2cd:addons/muscle/Millard2016TorqueMuscle.cc",
+    ),
+    (
+        "gymnast_rbdl",
+        "Jackson MI (2010); Kentel BB, King MA, Mitchell SR (2011); assembled by "
+        "Millard M in RBDL",
+        2010,
+        "The mechanics of the table contact phase of gymnastics vaulting "
+        "(PhD thesis, Loughborough); one elite male gymnast, 69.6 kg, 1.732 m",
+        "J Appl Biomech 27(4):345-354 (Kentel 2011)",
+        "RBDL GymnastWholeBody[24][12]",
+        "ORB-HD/rbdl-orb@0606f2cd:addons/muscle/Millard2016TorqueMuscle.cc",
+    ),
+    (
+        "tsunoda1993",
+        "Tsunoda N, O'Hagan F, Sale DG, MacDougall JD",
+        1993,
+        "(elbow flexion strength curves, 18 M, 15 F; title as abstract PubMed 8477679)",
+        "Eur J Appl Physiol 66(3):235-239",
+        "abstract: peak torque and angle; SD = SE*sqrt(n)",
+        "",
+    ),
+    (
+        "koski_mcgill1994",
+        "McGill SM et al. (Koski as first author unconfirmed)",
+        1994,
+        "Dynamic shoulder flexion strength: for use in occupational risk analysis and clinical "
+        "assessment",
+        "Clin Biomech",
+        "abstract: static flexion at 0 and 45 deg",
+        "",
+    ),
+    (
+        "shoulder_ratio1985",
+        "(authors unverified)",
+        1985,
+        "Isokinetic testing of shoulder strength: normal values",
+        "Arch Phys Med Rehabil 66(6):384-386",
+        "abstract: extension:flexion 5:4",
+        "",
+    ),
+    (
+        "shoulder_sex1989",
+        "(authors unverified)",
+        1989,
+        "(peak isokinetic shoulder torque by sex, 20 M, 20 F)",
+        "Clin Biomech, doi 10.1016/0268-0033(89)90046-6",
+        "abstract: F about 50 % of M for all movements",
+        "",
+    ),
+    (
+        "lategan2003",
+        "Lategan L, Kruger PE",
+        2003,
+        "(elbow flexor and extensor isokinetic strength, 199 young men)",
+        "Afr J Phys Health Educ Recreat Dance, special ed. 165-172",
+        "abstract: flexion/extension ratio 119 %",
+        "",
+    ),
+    (
+        "delp1996",
+        "Delp SL, Grierson AE, Buchanan TS (attribution unverified)",
+        1996,
+        "(isometric wrist moments, 10 M)",
+        "J Biomech 29:1371",
+        "abstract: flexion 12.2 +- 3.7 at "
+        "40 deg flexion; extension 7.1 +- 2.1 flat from 30 deg flexion to 70 deg extension",
+        "",
+    ),
+    (
+        "wrist_sex2025",
+        "(authors not read)",
+        2025,
+        "Isokinetic strength profile of the wrist muscles",
+        "J Funct Morphol Kinesiol 10(4):377",
+        "abstract: women/men 64.1 % absolute",
+        "",
+    ),
+    (
+        "kumar1995",
+        "Kumar S et al. (unverified)",
+        1995,
+        "Human trunk strength profile in flexion and extension",
+        "Spine 20(2):160-168",
+        "abstract: females 60-70 % of males",
+        "",
+    ),
+    (
+        "ladelfa2017",
+        "La Delfa NJ, Potvin JR",
+        2017,
+        "The 'Arm Force Field' method to predict manual arm strength",
+        "Appl Ergon 59A:410-421",
+        "CV = 0.277 (authors' code)",
+        "nladelfa/Arm-Force-Field: AFFinPython - v1.0.py",
+    ),
+    (
+        "fuglmeyer1980",
+        "Fugl-Meyer AR et al. (probable; unverified)",
+        1980,
+        "Isokinetic and static plantar flexion characteristics",
+        "Eur J Appl Physiol",
+        "abstract: about 15 % lower with the knee flexed (n = 135)",
+        "",
+    ),
+    (
+        "plantar_mri",
+        "(authors unverified)",
+        2024,
+        "(MRI/DTI plantar-flexor architecture study, 9 M; PubMed 39577118)",
+        "(journal unverified)",
+        "abstract: 93.1 vs 154.4 N m, ratio 0.60",
+        "",
+    ),
+    (
+        "und_mpt",
+        "(author unverified)",
+        0,
+        "(UND MPT scholarly project, commons.und.edu/pt-grad/197)",
+        "University of North Dakota",
+        "flexed/extended 93.68 % (isokinetic)",
+        "",
+    ),
+    (
+        "guex2012",
+        "Guex K et al. (probable; unverified)",
+        2012,
+        "Influence of hip-flexion angle on hamstrings isokinetic activity in sprinters",
+        "J Athl Train 47(4):390",
+        "abstract: direction only",
+        "",
+    ),
+    (
+        "moon2013",
+        "Moon J et al.",
+        2013,
+        "The effect of shoulder flexion angles on the "
+        "recruitment of upper-extremity muscles during isometric contraction",
+        "(journal unverified)",
+        "abstract: largest force at 75 deg shoulder flexion",
+        "",
+    ),
+    (
+        "riener_edrich1999",
+        "Riener R, Edrich T",
+        1999,
+        "(passive elastic joint moments of the lower extremities; details unverified)",
+        "J Biomech 32:539-544",
+        "equations",
+        "rienerEdrich1999Passive*Moment MATLAB functions (secondary copy)",
+    ),
+    (
+        "petersen1989",
+        "Petersen P, Petrick M, Connor H, Conklin D",
+        1989,
+        "Grip strength and hand dominance: challenging the 10% rule",
+        "Am J Occup Ther 43(7):444-447",
+        "abstract: right-handers +12.72 %, left-handers -0.08 %",
+        "",
+    ),
+    (
+        "elbow_hand",
+        "(authors unverified)",
+        0,
+        "Elbow flexion and forearm supination strength in a healthy population (75 F, 75 M)",
+        "(journal unverified)",
+        "abstract: no dominance effect; left-handers 8 % stronger on the right",
+        "",
+    ),
+    (
+        "maddux1989",
+        "Maddux REC, Kibler WB, Uhl T",
+        1989,
+        "(isokinetic shoulder strength, 21 M, 20 F)",
+        "J Orthop Sports Phys Ther",
+        "abstract: no dominant/non-dominant difference",
+        "",
+    ),
+    (
+        "danneskiold2009",
+        "Danneskiold-Samsoe B et al.",
+        2009,
+        "(isokinetic and isometric muscle strength in a healthy population, ages 20-80)",
+        "Acta Physiologica, doi 10.1111/j.1748-1716.2009.02022.x",
+        "abstract: age declines",
+        "",
+    ),
+    (
+        "lee1990",
+        "Lee P, Wei S, Zhao J, Badler NI",
+        1990,
+        "Strength Guided Motion",
+        "Univ. of Pennsylvania tech. report MS-CIS-90-04",
+        "Figure 2",
+        "shared/seed",
+    ),
+    (
+        MC,
+        "this project",
+        2026,
+        "Modelling choice: see the row's note for the reason",
+        "-",
+        "-",
+        "",
+    ),
 ]
 
 
 def strength_workbook() -> list[SheetData]:
     dofs = [
-        ("ankle", "dorsiflexion", "ankle, foot fixed; 0 = foot perpendicular to the shank",
-         "anderson2007", "Anderson 2007 convention (+ = dorsiflexion)"),
+        (
+            "ankle",
+            "dorsiflexion",
+            "ankle, foot fixed; 0 = foot perpendicular to the shank",
+            "anderson2007",
+            "Anderson 2007 convention (+ = dorsiflexion)",
+        ),
         ("knee", "flexion", "knee; 0 = full extension", "anderson2007", "Anderson 2007"),
         ("hip", "flexion", "hip; 0 = neutral standing", "anderson2007", "Anderson 2007"),
-        ("lumbar", "flexion", "lumbar (trunk on pelvis); 0 = upright", "gymnast_rbdl",
-         "RBDL Gymnast convention (+ = flexion)"),
-        ("shoulder", "flexion", "shoulder flexion/extension; 0 = arm at the side",
-         "gymnast_rbdl", "RBDL Gymnast convention"),
+        (
+            "lumbar",
+            "flexion",
+            "lumbar (trunk on pelvis); 0 = upright",
+            "gymnast_rbdl",
+            "RBDL Gymnast convention (+ = flexion)",
+        ),
+        (
+            "shoulder",
+            "flexion",
+            "shoulder flexion/extension; 0 = arm at the side",
+            "gymnast_rbdl",
+            "RBDL Gymnast convention",
+        ),
         ("elbow", "flexion", "elbow; 0 = straight", "gymnast_rbdl", "RBDL Gymnast convention"),
-        ("wrist", "flexion", "wrist flexion/extension; 0 = hand in line with the forearm",
-         MC, "+ = flexion, so that the gymnast flexion peak (38 deg) agrees with delp1996 "
-         "(peak at 40 deg flexion); the gymnast wrist sign is unverified"),
+        (
+            "wrist",
+            "flexion",
+            "wrist flexion/extension; 0 = hand in line with the forearm",
+            MC,
+            "+ = flexion, so that the gymnast flexion peak (38 deg) agrees with delp1996 "
+            "(peak at 40 deg flexion); the gymnast wrist sign is unverified",
+        ),
     ]
     groups = [
         ("ankle", "dorsiflexion", "+", "ankle_dorsiflexors", "curve", "no", "anderson2007", ""),
-        ("ankle", "plantarflexion", "-", "ankle_plantarflexors", "curve", "no", "anderson2007", ""),
+        (
+            "ankle",
+            "plantarflexion",
+            "-",
+            "ankle_plantarflexors",
+            "curve",
+            "no",
+            "anderson2007",
+            "",
+        ),
         ("knee", "flexion", "+", "knee", "curve", "no", "anderson2007", ""),
         ("knee", "extension", "-", "knee_extensors", "curve", "no", "anderson2007", ""),
-        ("hip", "flexion", "+", "knee", "curve", "no", MC,
-         "no hip F/R published: knee region used (the nearest large lower-limb group)"),
-        ("hip", "extension", "-", "knee", "curve", "no", MC,
-         "no hip F/R published: knee region used (the nearest large lower-limb group)"),
+        (
+            "hip",
+            "flexion",
+            "+",
+            "knee",
+            "curve",
+            "no",
+            MC,
+            "no hip F/R published: knee region used (the nearest large lower-limb group)",
+        ),
+        (
+            "hip",
+            "extension",
+            "-",
+            "knee",
+            "curve",
+            "no",
+            MC,
+            "no hip F/R published: knee region used (the nearest large lower-limb group)",
+        ),
         ("lumbar", "flexion", "+", "trunk", "curve", "no", "gymnast_rbdl", ""),
         ("lumbar", "extension", "-", "trunk", "curve", "no", "gymnast_rbdl", ""),
-        ("shoulder", "flexion", "+", "shoulder", "curve", "yes", "gymnast_rbdl",
-         "alternative: set model to the grid table shoulder_flexion_koski1994"),
+        (
+            "shoulder",
+            "flexion",
+            "+",
+            "shoulder",
+            "curve",
+            "yes",
+            "gymnast_rbdl",
+            "alternative: set model to the grid table shoulder_flexion_koski1994",
+        ),
         ("shoulder", "extension", "-", "shoulder", "curve", "yes", "gymnast_rbdl", ""),
         ("elbow", "flexion", "+", "elbow_flexors", "curve", "yes", "gymnast_rbdl", ""),
         ("elbow", "extension", "-", "elbow_extensors", "curve", "yes", "gymnast_rbdl", ""),
-        ("wrist", "flexion", "+", "hand_grip", "curve", "yes", "gymnast_rbdl",
-         "fatigue: Rakshit's hand-grip group ('wrist flexor' in myosuite)"),
-        ("wrist", "extension", "-", "hand", "wrist_extension_delp1996", "yes", "delp1996",
-         "grid: delp1996 reports extension strength flat over the range; the gymnast shape is not"),
+        (
+            "wrist",
+            "flexion",
+            "+",
+            "hand_grip",
+            "curve",
+            "yes",
+            "gymnast_rbdl",
+            "fatigue: Rakshit's hand-grip group ('wrist flexor' in myosuite)",
+        ),
+        (
+            "wrist",
+            "extension",
+            "-",
+            "hand",
+            "wrist_extension_delp1996",
+            "yes",
+            "delp1996",
+            "grid: delp1996 reports extension strength flat over the range; the gymnast shape is not",
+        ),
     ]
 
     curves = []
     for (joint, direction, sex, age), cells in TABLE3.items():
         (c1, sd), (c2, _), (c3, _), (c4, _), (c5, _), (c6, _) = cells
-        curves.append((joint, direction, sex, age, "cosine", c1, sd, c2, c3, c4, c5, c6,
-                       "anderson2007", "Table 3 mean; c1_sd is the SD of c1"))
+        curves.append(
+            (
+                joint,
+                direction,
+                sex,
+                age,
+                "cosine",
+                c1,
+                sd,
+                c2,
+                c3,
+                c4,
+                c5,
+                c6,
+                "anderson2007",
+                "Table 3 mean; c1_sd is the SD of c1",
+            )
+        )
 
     def upper(joint, direction, sex, peak_nm, cv_or_sd, note, source, sd_is_abs=False):
-        tau_iso, w_max, theta, width, tvh = GYMNAST[(joint, direction)]
+        _, w_max, theta, width, tvh = GYMNAST[(joint, direction)]
         c4, c5 = c4_c5(w_max, tvh)
         c1 = peak_nm / mgh(sex)
         sd = (cv_or_sd / mgh(sex)) if sd_is_abs else cv_or_sd * c1
-        curves.append((joint, direction, sex, "18-25", "gaussian", round(c1, 6), round(sd, 6),
-                       round(1.0 / width, 6), theta, round(c4, 6), round(c5, 6), 0.0, source,
-                       note))
+        curves.append(
+            (
+                joint,
+                direction,
+                sex,
+                "18-25",
+                "gaussian",
+                round(c1, 6),
+                round(sd, 6),
+                round(1.0 / width, 6),
+                theta,
+                round(c4, 6),
+                round(c5, 6),
+                0.0,
+                source,
+                note,
+            )
+        )
 
     shape = {k: (lambda th, k=k: gauss(th, GYMNAST[k][2], GYMNAST[k][3])) for k in GYMNAST}
     # Elbow flexion, Tsunoda 1993: M 69.5 N m at 60 deg (SD 18.2), F 35.4 at 90 deg (SD 9.3).
     for sex, tau, at, sd in (("M", 69.5, 60, 18.2), ("F", 35.4, 90, 9.3)):
         peak = tau / shape[("elbow", "flexion")](D(at))
-        upper("elbow", "flexion", sex, peak, sd, f"modelling choice: gymnast shape, peak scaled "
-              f"so that tau({at} deg) = {tau} N m (tsunoda1993); c1 = tau/(m g h) of the ANSUR II "
-              f"{sex} mean", "tsunoda1993", sd_is_abs=True)
-        upper("elbow", "extension", sex, peak / 1.19, 0.277, "modelling choice: gymnast shape; "
-              "peak = elbow-flexion peak / 1.19 (lategan2003, men; applied to both sexes); "
-              "SD from CV 0.277 (ladelfa2017)", "lategan2003")
+        upper(
+            "elbow",
+            "flexion",
+            sex,
+            peak,
+            sd,
+            f"modelling choice: gymnast shape, peak scaled "
+            f"so that tau({at} deg) = {tau} N m (tsunoda1993); c1 = tau/(m g h) of the ANSUR II "
+            f"{sex} mean",
+            "tsunoda1993",
+            sd_is_abs=True,
+        )
+        upper(
+            "elbow",
+            "extension",
+            sex,
+            peak / 1.19,
+            0.277,
+            "modelling choice: gymnast shape; "
+            "peak = elbow-flexion peak / 1.19 (lategan2003, men; applied to both sexes); "
+            "SD from CV 0.277 (ladelfa2017)",
+            "lategan2003",
+        )
     # Shoulder flexion, Koski & McGill 1994 (men): 89.9 at 0 deg and 68.6 at 45 deg; least
     # squares scale of the gymnast shape through both points. Women: about half (two studies).
     pts = ((0.0, 89.9), (45.0, 68.6))
     g = [shape[("shoulder", "flexion")](D(a)) for a, _ in pts]
     sflex = sum(gi * t for gi, (_, t) in zip(g, pts, strict=True)) / sum(gi * gi for gi in g)
     for sex, f in (("M", 1.0), ("F", 0.5)):
-        upper("shoulder", "flexion", sex, f * sflex, 0.277, "modelling choice: gymnast shape, "
-              "least-squares scale through koski_mcgill1994 (89.9 N m at 0 deg, 68.6 at 45 deg)"
-              + ("; women x0.5 (shoulder_sex1989)" if sex == "F" else "") + "; SD from CV 0.277 "
-              "(ladelfa2017)", "koski_mcgill1994")
-        upper("shoulder", "extension", sex, 1.25 * f * sflex, 0.277, "modelling choice: "
-              "gymnast shape; peak = 1.25 x shoulder-flexion peak (extension:flexion 5:4, "
-              "shoulder_ratio1985)" + ("; women x0.5 (shoulder_sex1989)" if sex == "F" else "")
-              + "; SD from CV 0.277", "shoulder_ratio1985")
+        upper(
+            "shoulder",
+            "flexion",
+            sex,
+            f * sflex,
+            0.277,
+            "modelling choice: gymnast shape, "
+            "least-squares scale through koski_mcgill1994 (89.9 N m at 0 deg, 68.6 at 45 deg)"
+            + ("; women x0.5 (shoulder_sex1989)" if sex == "F" else "")
+            + "; SD from CV 0.277 "
+            "(ladelfa2017)",
+            "koski_mcgill1994",
+        )
+        upper(
+            "shoulder",
+            "extension",
+            sex,
+            1.25 * f * sflex,
+            0.277,
+            "modelling choice: "
+            "gymnast shape; peak = 1.25 x shoulder-flexion peak (extension:flexion 5:4, "
+            "shoulder_ratio1985)"
+            + ("; women x0.5 (shoulder_sex1989)" if sex == "F" else "")
+            + "; SD from CV 0.277",
+            "shoulder_ratio1985",
+        )
     # Wrist flexion, Delp 1996 (men): 12.2 +- 3.7 N m at 40 deg flexion; women x0.641.
     peak = 12.2 / shape[("wrist", "flexion")](D(40))
     for sex, f in (("M", 1.0), ("F", 0.641)):
-        upper("wrist", "flexion", sex, f * peak, 3.7 / 12.2, "modelling choice: gymnast shape "
-              "scaled to tau(40 deg) = 12.2 N m (delp1996, men), CV 3.7/12.2" +
-              ("; women x0.641 (wrist_sex2025)" if sex == "F" else ""), "delp1996")
+        upper(
+            "wrist",
+            "flexion",
+            sex,
+            f * peak,
+            3.7 / 12.2,
+            "modelling choice: gymnast shape "
+            "scaled to tau(40 deg) = 12.2 N m (delp1996, men), CV 3.7/12.2"
+            + ("; women x0.641 (wrist_sex2025)" if sex == "F" else ""),
+            "delp1996",
+        )
         ext = 7.1 / shape[("wrist", "extension")](0.0)
-        upper("wrist", "extension", sex, f * ext, 2.1 / 7.1, "modelling choice (not the "
-              "default model, see muscle_groups): gymnast shape scaled to tau(0) = 7.1 N m "
-              "(delp1996)" + ("; women x0.641 (wrist_sex2025)" if sex == "F" else ""),
-              "delp1996")
+        upper(
+            "wrist",
+            "extension",
+            sex,
+            f * ext,
+            2.1 / 7.1,
+            "modelling choice (not the "
+            "default model, see muscle_groups): gymnast shape scaled to tau(0) = 7.1 N m "
+            "(delp1996)" + ("; women x0.641 (wrist_sex2025)" if sex == "F" else ""),
+            "delp1996",
+        )
     # Lumbar: no population magnitude by sex; the gymnast magnitude (normalised by his own m g h)
     # for men, and women at 0.65 of men (kumar1995: 60-70 %).
     m_g, h_g = GYMNAST_SUBJECT
@@ -214,39 +510,153 @@ def strength_workbook() -> list[SheetData]:
         tau_iso = GYMNAST[("lumbar", direction)][0]
         male_abs = tau_iso / (m_g * G * h_g) * mgh("M")
         for sex, f in (("M", 1.0), ("F", 0.65)):
-            upper("lumbar", direction, sex, f * male_abs, 0.277, "modelling choice: no "
-                  "population trunk torque by sex was readable; gymnast magnitude normalised by "
-                  "his m g h" + ("; women x0.65 (kumar1995, 60-70 %)" if sex == "F" else "") +
-                  "; SD from CV 0.277 (ladelfa2017)", "gymnast_rbdl")
+            upper(
+                "lumbar",
+                direction,
+                sex,
+                f * male_abs,
+                0.277,
+                "modelling choice: no "
+                "population trunk torque by sex was readable; gymnast magnitude normalised by "
+                "his m g h"
+                + ("; women x0.65 (kumar1995, 60-70 %)" if sex == "F" else "")
+                + "; SD from CV 0.277 (ladelfa2017)",
+                "gymnast_rbdl",
+            )
 
     grids = [
-        ("shoulder_flexion_koski1994", "shoulder", "flexion", "M", "any", 0.0, None, None, 89.9,
-         None, 0.277, "koski_mcgill1994", "static flexion, men; CV 0.277 from ladelfa2017"),
-        ("shoulder_flexion_koski1994", "shoulder", "flexion", "M", "any", 45.0, None, None,
-         68.6, None, 0.277, "koski_mcgill1994", "static flexion, men"),
-        ("wrist_extension_delp1996", "wrist", "extension", "M", "any", -70.0, None, None, 7.1,
-         2.1, None, "delp1996", "flat from 70 deg extension to 30 deg flexion"),
-        ("wrist_extension_delp1996", "wrist", "extension", "M", "any", 30.0, None, None, 7.1,
-         2.1, None, "delp1996", "flat from 70 deg extension to 30 deg flexion"),
+        (
+            "shoulder_flexion_koski1994",
+            "shoulder",
+            "flexion",
+            "M",
+            "any",
+            0.0,
+            None,
+            None,
+            89.9,
+            None,
+            0.277,
+            "koski_mcgill1994",
+            "static flexion, men; CV 0.277 from ladelfa2017",
+        ),
+        (
+            "shoulder_flexion_koski1994",
+            "shoulder",
+            "flexion",
+            "M",
+            "any",
+            45.0,
+            None,
+            None,
+            68.6,
+            None,
+            0.277,
+            "koski_mcgill1994",
+            "static flexion, men",
+        ),
+        (
+            "wrist_extension_delp1996",
+            "wrist",
+            "extension",
+            "M",
+            "any",
+            -70.0,
+            None,
+            None,
+            7.1,
+            2.1,
+            None,
+            "delp1996",
+            "flat from 70 deg extension to 30 deg flexion",
+        ),
+        (
+            "wrist_extension_delp1996",
+            "wrist",
+            "extension",
+            "M",
+            "any",
+            30.0,
+            None,
+            None,
+            7.1,
+            2.1,
+            None,
+            "delp1996",
+            "flat from 70 deg extension to 30 deg flexion",
+        ),
     ]
     neighbours = [
-        ("ankle", "plantarflexion", "knee", 0.0, 1.0, "fuglmeyer1980",
-         "reference: knee extended (modelling choice: Anderson curves taken as knee extended)"),
-        ("ankle", "plantarflexion", "knee", 90.0, 0.85, "fuglmeyer1980", "about 15 % lower "
-         "with the knee flexed (n = 135); 'flexed' taken as 90 deg (modelling choice). Other "
-         "published ratios: 0.60 (plantar_mri, isometric, n = 9), 0.94 (und_mpt, concentric)"),
-        ("knee", "flexion", "hip", 0.0, 0.85, MC, "direction published (guex2012: lowest at hip "
-         "0 deg); magnitude is a modelling choice, no number readable"),
+        (
+            "ankle",
+            "plantarflexion",
+            "knee",
+            0.0,
+            1.0,
+            "fuglmeyer1980",
+            "reference: knee extended (modelling choice: Anderson curves taken as knee extended)",
+        ),
+        (
+            "ankle",
+            "plantarflexion",
+            "knee",
+            90.0,
+            0.85,
+            "fuglmeyer1980",
+            "about 15 % lower "
+            "with the knee flexed (n = 135); 'flexed' taken as 90 deg (modelling choice). Other "
+            "published ratios: 0.60 (plantar_mri, isometric, n = 9), 0.94 (und_mpt, concentric)",
+        ),
+        (
+            "knee",
+            "flexion",
+            "hip",
+            0.0,
+            0.85,
+            MC,
+            "direction published (guex2012: lowest at hip "
+            "0 deg); magnitude is a modelling choice, no number readable",
+        ),
         ("knee", "flexion", "hip", 30.0, 0.93, MC, "direction from guex2012; magnitude chosen"),
         ("knee", "flexion", "hip", 60.0, 0.95, MC, "direction from guex2012; magnitude chosen"),
-        ("knee", "flexion", "hip", 90.0, 1.0, MC, "reference: seated test posture assumed for "
-         "the Anderson knee curves (guex2012: greatest at 90 deg)"),
-        ("elbow", "flexion", "shoulder", 0.0, 1.0, MC, "reference: arm at the side, the usual "
-         "test posture assumed for tsunoda1993"),
-        ("elbow", "flexion", "shoulder", 75.0, 1.10, MC, "moon2013: largest force at 75 deg "
-         "shoulder flexion; +10 % is a modelling choice (no torque published)"),
-        ("elbow", "flexion", "shoulder", 150.0, 1.0, MC, "modelling choice: symmetric fall-off "
-         "beyond the optimum, none published"),
+        (
+            "knee",
+            "flexion",
+            "hip",
+            90.0,
+            1.0,
+            MC,
+            "reference: seated test posture assumed for "
+            "the Anderson knee curves (guex2012: greatest at 90 deg)",
+        ),
+        (
+            "elbow",
+            "flexion",
+            "shoulder",
+            0.0,
+            1.0,
+            MC,
+            "reference: arm at the side, the usual test posture assumed for tsunoda1993",
+        ),
+        (
+            "elbow",
+            "flexion",
+            "shoulder",
+            75.0,
+            1.10,
+            MC,
+            "moon2013: largest force at 75 deg "
+            "shoulder flexion; +10 % is a modelling choice (no torque published)",
+        ),
+        (
+            "elbow",
+            "flexion",
+            "shoulder",
+            150.0,
+            1.0,
+            MC,
+            "modelling choice: symmetric fall-off beyond the optimum, none published",
+        ),
     ]
     sex_factors = [
         ("shoulder", "flexion", 0.5, "koski_mcgill1994", "women about half of men"),
@@ -258,6 +668,7 @@ def strength_workbook() -> list[SheetData]:
         ("lumbar", "flexion", 0.65, "kumar1995", "females 60-70 % of males; midpoint"),
         ("lumbar", "extension", 0.65, "kumar1995", "females 60-70 % of males; midpoint"),
     ]
+
     # Age, for the tables measured on young adults only (danneskiold2009 abstract): men fall
     # linearly from 25 y to 54-89 % at 75 y; women from 40 y to 48-92 % at 75 y. Midpoints of the
     # ranges, evaluated at 60 y (55-65) and 70 y (>65). [computed]
@@ -267,26 +678,52 @@ def strength_workbook() -> list[SheetData]:
         return round(1.0 - (1.0 - at75) * max(0.0, age - start) / (75.0 - start), 4)
 
     age_factors = [
-        (dof, d, sex, grp, age_factor(sex, a), "danneskiold2009",
-         f"computed: midpoint of the published range at 75 y, linear, evaluated at {a:g} y")
-        for dof, dirs in (("lumbar", ("flexion", "extension")),
-                          ("shoulder", ("flexion", "extension")),
-                          ("elbow", ("flexion", "extension")), ("wrist", ("flexion", "extension")))
-        for d in dirs for sex in ("M", "F") for grp, a in (("55-65", 60.0), (">65", 70.0))
+        (
+            dof,
+            d,
+            sex,
+            grp,
+            age_factor(sex, a),
+            "danneskiold2009",
+            f"computed: midpoint of the published range at 75 y, linear, evaluated at {a:g} y",
+        )
+        for dof, dirs in (
+            ("lumbar", ("flexion", "extension")),
+            ("shoulder", ("flexion", "extension")),
+            ("elbow", ("flexion", "extension")),
+            ("wrist", ("flexion", "extension")),
+        )
+        for d in dirs
+        for sex in ("M", "F")
+        for grp, a in (("55-65", 60.0), (">65", 70.0))
     ]
     handedness = []
     for d in ("flexion", "extension"):
         handedness += [
-            ("wrist", d, "right", 1.0, round(1 / 1.1272, 4), "petersen1989",
-             "grip as the proxy for wrist strength: right-handers +12.72 % dominant"),
+            (
+                "wrist",
+                d,
+                "right",
+                1.0,
+                round(1 / 1.1272, 4),
+                "petersen1989",
+                "grip as the proxy for wrist strength: right-handers +12.72 % dominant",
+            ),
             ("wrist", d, "left", 1.0, 0.9992, "petersen1989", "left-handers: -0.08 %"),
             ("shoulder", d, "right", 1.0, 1.0, "maddux1989", "no significant difference"),
             ("shoulder", d, "left", 1.0, 1.0, "maddux1989", "no significant difference"),
         ]
     handedness += [
         ("elbow", "flexion", "right", 1.0, 1.0, "elbow_hand", "no dominance effect"),
-        ("elbow", "flexion", "left", 1.0, round(1 / 1.08, 4), "elbow_hand",
-         "left-handers: flexion 8 % higher on the non-dominant right side"),
+        (
+            "elbow",
+            "flexion",
+            "left",
+            1.0,
+            round(1 / 1.08, 4),
+            "elbow_hand",
+            "left-handers: flexion 8 % higher on the non-dominant right side",
+        ),
         ("elbow", "extension", "right", 1.0, 1.0, MC, "no data (gap); no effect assumed"),
         ("elbow", "extension", "left", 1.0, 1.0, MC, "no data (gap); no effect assumed"),
     ]
@@ -297,9 +734,19 @@ def strength_workbook() -> list[SheetData]:
         ("knee", "exp", "+", 1.800, 0.0460, -0.0352, 0.0217, None, "riener_edrich1999", ""),
         ("knee", "exp", "-", -3.971, 0.0004, 0.0495, -0.0128, None, "riener_edrich1999", ""),
         ("knee", "const", "-", None, None, None, None, 4.820, "riener_edrich1999", ""),
-        ("knee", "exp", "+", 2.220, None, -1.50, None, None, "riener_edrich1999",
-         "1.50 as in the secondary copy; the paper may have 0.150 (unverified; changes the "
-         "moment only below 10 deg knee flexion)"),
+        (
+            "knee",
+            "exp",
+            "+",
+            2.220,
+            None,
+            -1.50,
+            None,
+            None,
+            "riener_edrich1999",
+            "1.50 as in the secondary copy; the paper may have 0.150 (unverified; changes the "
+            "moment only below 10 deg knee flexion)",
+        ),
         ("ankle", "exp", "+", -7.9763, -0.1949, 0.0008, None, None, "riener_edrich1999", ""),
         ("ankle", "exp", "-", 2.1016, 0.0843, -0.0176, None, None, "riener_edrich1999", ""),
         ("ankle", "const", "+", None, None, None, None, 1.792, "riener_edrich1999", ""),
@@ -322,39 +769,132 @@ def strength_workbook() -> list[SheetData]:
     ]
     return [
         SheetData("dofs", ["dof", "positive_motion", "description", "source", "note"], dofs),
-        SheetData("muscle_groups", ["dof", "direction", "torque_sign", "fatigue_region", "model",
-                                    "lateral", "source", "note"], groups),
-        SheetData("curves", ["dof", "direction", "sex", "age_group", "shape", "c1_mgh",
-                             "c1_sd_mgh", "c2_per_rad", "c3_rad", "c4_rad_s", "c5_rad_s",
-                             "c6_ratio", "source", "note"], curves),
-        SheetData("grids", ["table", "dof", "direction", "sex", "age_group", "angle_deg",
-                            "neighbour", "neighbour_angle_deg", "tau_Nm", "sd_Nm", "cv_ratio",
-                            "source", "note"], grids),
-        SheetData("neighbours", ["dof", "direction", "neighbour", "neighbour_angle_deg",
-                                 "factor_ratio", "source", "note"], neighbours),
-        SheetData("sex_factors", ["dof", "direction", "female_to_male_ratio", "source", "note"],
-                  sex_factors),
-        SheetData("age_factors", ["dof", "direction", "sex", "age_group", "factor_ratio",
-                                  "source", "note"], age_factors),
-        SheetData("handedness", ["dof", "direction", "handedness", "right_ratio", "left_ratio",
-                                 "source", "note"], handedness),
-        SheetData("passive", ["dof", "term", "sign", "a0_ratio", "ankle_coef_per_deg",
-                              "knee_coef_per_deg", "hip_coef_per_deg", "value_Nm", "source",
-                              "note"], passive),
-        SheetData("paper1990", ["joint", "motion", "shoulder_x_deg", "shoulder_y_deg",
-                                "shoulder_z_deg", "elbow_y_deg", "wrist_x_deg", "wrist_y_deg",
-                                "wrist_z_deg", "strength_ftlb", "percentile_pct", "source",
-                                "note"],
-                  [(*r, 50, "lee1990", "Figure 2, right upper limb") for r in fig2]),
+        SheetData(
+            "muscle_groups",
+            [
+                "dof",
+                "direction",
+                "torque_sign",
+                "fatigue_region",
+                "model",
+                "lateral",
+                "source",
+                "note",
+            ],
+            groups,
+        ),
+        SheetData(
+            "curves",
+            [
+                "dof",
+                "direction",
+                "sex",
+                "age_group",
+                "shape",
+                "c1_mgh",
+                "c1_sd_mgh",
+                "c2_per_rad",
+                "c3_rad",
+                "c4_rad_s",
+                "c5_rad_s",
+                "c6_ratio",
+                "source",
+                "note",
+            ],
+            curves,
+        ),
+        SheetData(
+            "grids",
+            [
+                "table",
+                "dof",
+                "direction",
+                "sex",
+                "age_group",
+                "angle_deg",
+                "neighbour",
+                "neighbour_angle_deg",
+                "tau_Nm",
+                "sd_Nm",
+                "cv_ratio",
+                "source",
+                "note",
+            ],
+            grids,
+        ),
+        SheetData(
+            "neighbours",
+            [
+                "dof",
+                "direction",
+                "neighbour",
+                "neighbour_angle_deg",
+                "factor_ratio",
+                "source",
+                "note",
+            ],
+            neighbours,
+        ),
+        SheetData(
+            "sex_factors",
+            ["dof", "direction", "female_to_male_ratio", "source", "note"],
+            sex_factors,
+        ),
+        SheetData(
+            "age_factors",
+            ["dof", "direction", "sex", "age_group", "factor_ratio", "source", "note"],
+            age_factors,
+        ),
+        SheetData(
+            "handedness",
+            ["dof", "direction", "handedness", "right_ratio", "left_ratio", "source", "note"],
+            handedness,
+        ),
+        SheetData(
+            "passive",
+            [
+                "dof",
+                "term",
+                "sign",
+                "a0_ratio",
+                "ankle_coef_per_deg",
+                "knee_coef_per_deg",
+                "hip_coef_per_deg",
+                "value_Nm",
+                "source",
+                "note",
+            ],
+            passive,
+        ),
+        SheetData(
+            "paper1990",
+            [
+                "joint",
+                "motion",
+                "shoulder_x_deg",
+                "shoulder_y_deg",
+                "shoulder_z_deg",
+                "elbow_y_deg",
+                "wrist_x_deg",
+                "wrist_y_deg",
+                "wrist_z_deg",
+                "strength_ftlb",
+                "percentile_pct",
+                "source",
+                "note",
+            ],
+            [(*r, 50, "lee1990", "Figure 2, right upper limb") for r in fig2],
+        ),
         sources_sheet(SOURCES_STRENGTH),
     ]
 
 
 def sources_sheet(rows) -> SheetData:
-    return SheetData("sources", ["key", "authors", "year", "title", "journal",
-                                 "table_or_figure", "read_from"],
-                     [(k, a, str(y) if y else "n.d.", t, j, tf, rf)
-                      for k, a, y, t, j, tf, rf in rows])
+    return SheetData(
+        "sources",
+        ["key", "authors", "year", "title", "journal", "table_or_figure", "read_from"],
+        [(k, a, str(y) if y else "n.d.", t, j, tf, rf) for k, a, y, t, j, tf, rf in rows],
+    )
 
 
 README_STRENGTH = [
@@ -397,25 +937,76 @@ README_STRENGTH = [
 
 def anthropometry_workbook() -> list[SheetData]:
     stature_mass = [
-        ("ANSUR II", "M", 4082, 1756.2, 68.6, 1648.0, 1755.0, 1870.0, 85.5, 14.2, 64.4, 84.6,
-         110.7, "ansur2012", "computed from the public data: unweighted; linear-interpolation "
-         "percentiles"),
-        ("ANSUR II", "F", 1986, 1628.5, 64.2, 1525.0, 1626.0, 1740.0, 67.8, 11.0, 51.3, 66.8,
-         87.1, "ansur2012", "computed from the public data"),
+        (
+            "ANSUR II",
+            "M",
+            4082,
+            1756.2,
+            68.6,
+            1648.0,
+            1755.0,
+            1870.0,
+            85.5,
+            14.2,
+            64.4,
+            84.6,
+            110.7,
+            "ansur2012",
+            "computed from the public data: unweighted; linear-interpolation percentiles",
+        ),
+        (
+            "ANSUR II",
+            "F",
+            1986,
+            1628.5,
+            64.2,
+            1525.0,
+            1626.0,
+            1740.0,
+            67.8,
+            11.0,
+            51.3,
+            66.8,
+            87.1,
+            "ansur2012",
+            "computed from the public data",
+        ),
     ]
-    lengths = [(m, "any", f, "winter", "Fig. 4.1 (Drillis & Contini)") for m, f in (
-        ("head", 0.130), ("upper_arm", 0.186), ("forearm", 0.146), ("hand", 0.108),
-        ("thigh", 0.245), ("shank", 0.246), ("foot_length", 0.152), ("ankle_height", 0.039),
-        ("foot_width", 0.055), ("hip_height", 0.530), ("shoulder_height", 0.818))]
-    ansur = (("acromial_height", 0.8203, 0.8198), ("trochanterion_height", 0.5128, 0.5190),
-             ("knee_height", 0.2799, 0.2860), ("tibiale_height", 0.2665, 0.2687),
-             ("lateral_malleolus_height", 0.0415, 0.0385), ("acromion_radiale", 0.1909, 0.1911),
-             ("radiale_stylion", 0.1525, 0.1482), ("hand_length", 0.1101, 0.1112),
-             ("ansur_foot_length", 0.1544, 0.1513), ("biacromial_breadth", 0.2368, 0.2244),
-             ("sitting_height", 0.5231, 0.5262))
+    lengths = [
+        (m, "any", f, "winter", "Fig. 4.1 (Drillis & Contini)")
+        for m, f in (
+            ("head", 0.130),
+            ("upper_arm", 0.186),
+            ("forearm", 0.146),
+            ("hand", 0.108),
+            ("thigh", 0.245),
+            ("shank", 0.246),
+            ("foot_length", 0.152),
+            ("ankle_height", 0.039),
+            ("foot_width", 0.055),
+            ("hip_height", 0.530),
+            ("shoulder_height", 0.818),
+        )
+    ]
+    ansur = (
+        ("acromial_height", 0.8203, 0.8198),
+        ("trochanterion_height", 0.5128, 0.5190),
+        ("knee_height", 0.2799, 0.2860),
+        ("tibiale_height", 0.2665, 0.2687),
+        ("lateral_malleolus_height", 0.0415, 0.0385),
+        ("acromion_radiale", 0.1909, 0.1911),
+        ("radiale_stylion", 0.1525, 0.1482),
+        ("hand_length", 0.1101, 0.1112),
+        ("ansur_foot_length", 0.1544, 0.1513),
+        ("biacromial_breadth", 0.2368, 0.2244),
+        ("sitting_height", 0.5231, 0.5262),
+    )
     for m, fm, ff in ansur:
-        lengths += [(m, "M", fm, "ansur2012", "mean ratio to stature [computed]"),
-                    (m, "F", ff, "ansur2012", "mean ratio to stature [computed]")]
+        lengths += [
+            (m, "M", fm, "ansur2012", "mean ratio to stature [computed]"),
+            (m, "F", ff, "ansur2012", "mean ratio to stature [computed]"),
+        ]
+    # fmt: off
     deleva = [
         ("head", "VERT", "MIDG", 6.94, 59.76, .2033, 36.2, 37.6, 31.2, 6.68, 58.94, .2002, 33.0, 35.9, 31.8),
         ("head_cerv", "VERT", "CERV", 6.94, 50.02, .2429, 30.3, 31.5, 26.1, 6.68, 48.41, .2437, 27.1, 29.5, 26.1),
@@ -439,6 +1030,7 @@ def anthropometry_workbook() -> list[SheetData]:
         ("shank_sphy", "KJC", "SPHY", 4.33, 45.24, .4277, 25.8, 25.3, 10.5, 4.81, 44.81, .4260, 27.5, 27.1, 9.4),
         ("foot", "HEEL", "TTIP", 1.37, 44.15, .2581, 25.7, 24.5, 12.4, 1.29, 40.14, .2283, 29.9, 27.9, 13.9),
     ]
+    # fmt: on
     inertia = []
     for seg, o, e, *v in deleva:
         inertia.append((seg, o, e, "M", *v[:6], "deleva1996", "Table 4; CoM from the origin"))
@@ -447,42 +1039,126 @@ def anthropometry_workbook() -> list[SheetData]:
         ("ankle", -50, 20, "merck", "plantarflexion 50, dorsiflexion 20 (also castori2012)"),
         ("knee", 0, 130, "merck", "flexion 0-130"),
         ("hip", -15, 125, "merck", "hyperextension 15, flexion 125"),
-        ("lumbar", -30, 75, "kurz_lumbar", "weakly sourced (secondary web page, unverified); "
-         "no better trunk ROM was readable"),
+        (
+            "lumbar",
+            -30,
+            75,
+            "kurz_lumbar",
+            "weakly sourced (secondary web page, unverified); no better trunk ROM was readable",
+        ),
         ("shoulder", -60, 180, "norkin_white", "AAOS column: extension 60, flexion 180"),
         ("elbow", 0, 150, "norkin_white", "AAOS column: flexion 150"),
         ("wrist", -70, 80, "norkin_white", "AAOS column: extension 70, flexion 80"),
     ]
     sources = [
-        ("ansur2012", "Gordon CC et al. (author names unverified)", 2014, "2012 Anthropometric "
-         "Survey of U.S. Army Personnel: Methods and Summary Statistics", "NATICK/TR-15/007",
-         "statistics computed from the public data (n = 4082 M, 1986 F)",
-         "coleharlow12/ANSURDataAnalysis@c313806:ANSUR_II_*_Public.csv"),
-        ("deleva1996", "de Leva P", 1996, "Adjustments to Zatsiorsky-Seluyanov's segment "
-         "inertia parameters", "J Biomech 29(9):1223-1230", "Table 4", "three transcriptions, "
-         "majority vote"),
-        ("winter", "Winter DA", 0, "Biomechanics and Motor Control of Human Movement (edition "
-         "unverified)", "Wiley", "Table 4.1, Fig. 4.1", "AnthropometricModel MATLAB class"),
-        ("norkin_white", "Norkin CC, White DJ", 0, "Measurement of Joint Motion: A Guide to "
-         "Goniometry", "F.A. Davis", "Appendix Table A.1 (AAOS column)", "fadavispt.mhmedical.com"),
-        ("merck", "Merck Manual", 0, "Normal Values for Range of Motion of Joints", "Merck "
-         "Manual", "table", "pdfcoffee.com / medicospace.com copies"),
-        ("castori2012", "Castori M (probable; unverified)", 2012, "Ehlers-Danlos Syndrome, "
-         "Hypermobility Type (review)", "Int Sch Res Notices 2012:751768", "Table 8", ""),
-        ("kurz_lumbar", "Kurz (as quoted; unverified)", 0, "(lumbar range of motion)",
-         "yoga-age.com (secondary, low quality)", "-", ""),
+        (
+            "ansur2012",
+            "Gordon CC et al. (author names unverified)",
+            2014,
+            "2012 Anthropometric Survey of U.S. Army Personnel: Methods and Summary Statistics",
+            "NATICK/TR-15/007",
+            "statistics computed from the public data (n = 4082 M, 1986 F)",
+            "coleharlow12/ANSURDataAnalysis@c313806:ANSUR_II_*_Public.csv",
+        ),
+        (
+            "deleva1996",
+            "de Leva P",
+            1996,
+            "Adjustments to Zatsiorsky-Seluyanov's segment inertia parameters",
+            "J Biomech 29(9):1223-1230",
+            "Table 4",
+            "three transcriptions, majority vote",
+        ),
+        (
+            "winter",
+            "Winter DA",
+            0,
+            "Biomechanics and Motor Control of Human Movement (edition unverified)",
+            "Wiley",
+            "Table 4.1, Fig. 4.1",
+            "AnthropometricModel MATLAB class",
+        ),
+        (
+            "norkin_white",
+            "Norkin CC, White DJ",
+            0,
+            "Measurement of Joint Motion: A Guide to Goniometry",
+            "F.A. Davis",
+            "Appendix Table A.1 (AAOS column)",
+            "fadavispt.mhmedical.com",
+        ),
+        (
+            "merck",
+            "Merck Manual",
+            0,
+            "Normal Values for Range of Motion of Joints",
+            "Merck Manual",
+            "table",
+            "pdfcoffee.com / medicospace.com copies",
+        ),
+        (
+            "castori2012",
+            "Castori M (probable; unverified)",
+            2012,
+            "Ehlers-Danlos Syndrome, Hypermobility Type (review)",
+            "Int Sch Res Notices 2012:751768",
+            "Table 8",
+            "",
+        ),
+        (
+            "kurz_lumbar",
+            "Kurz (as quoted; unverified)",
+            0,
+            "(lumbar range of motion)",
+            "yoga-age.com (secondary, low quality)",
+            "-",
+            "",
+        ),
         (MC, "this project", 2026, "Modelling choice: see the row's note", "-", "-", ""),
     ]
     return [
-        SheetData("stature_mass", ["population", "sex", "n_n", "stature_mean_mm",
-                                   "stature_sd_mm", "stature_p5_mm", "stature_p50_mm",
-                                   "stature_p95_mm", "mass_mean_kg", "mass_sd_kg", "mass_p5_kg",
-                                   "mass_p50_kg", "mass_p95_kg", "source", "note"], stature_mass),
-        SheetData("segment_lengths", ["measure", "sex", "fraction_ratio", "source", "note"],
-                  lengths),
-        SheetData("segment_inertia", ["segment", "origin", "end", "sex", "mass_pct", "com_pct",
-                                      "length_m", "r_sag_pct", "r_trans_pct", "r_long_pct",
-                                      "source", "note"], inertia),
+        SheetData(
+            "stature_mass",
+            [
+                "population",
+                "sex",
+                "n_n",
+                "stature_mean_mm",
+                "stature_sd_mm",
+                "stature_p5_mm",
+                "stature_p50_mm",
+                "stature_p95_mm",
+                "mass_mean_kg",
+                "mass_sd_kg",
+                "mass_p5_kg",
+                "mass_p50_kg",
+                "mass_p95_kg",
+                "source",
+                "note",
+            ],
+            stature_mass,
+        ),
+        SheetData(
+            "segment_lengths", ["measure", "sex", "fraction_ratio", "source", "note"], lengths
+        ),
+        SheetData(
+            "segment_inertia",
+            [
+                "segment",
+                "origin",
+                "end",
+                "sex",
+                "mass_pct",
+                "com_pct",
+                "length_m",
+                "r_sag_pct",
+                "r_trans_pct",
+                "r_long_pct",
+                "source",
+                "note",
+            ],
+            inertia,
+        ),
         SheetData("rom", ["dof", "lower_deg", "upper_deg", "source", "note"], rom),
         sources_sheet(sources),
     ]
@@ -516,8 +1192,15 @@ def fatigue_workbook() -> list[SheetData]:
         ("ankle_dorsiflexors", "F", 0.00746, 0.00081, 4.97, "rakshit2021", ""),
         ("ankle_dorsiflexors", "M", 0.00725, 0.00096, 10.36, "rakshit2021", ""),
         ("ankle_dorsiflexors", "any", 0.00828, 0.00204, 7.07, "rakshit2021", "pooled"),
-        ("ankle_plantarflexors", "F", 0.00702, 0.00098, None, "rakshit2021",
-         "no r in the source row: r of the 3CC-r default (15, looft2018) applies"),
+        (
+            "ankle_plantarflexors",
+            "F",
+            0.00702,
+            0.00098,
+            None,
+            "rakshit2021",
+            "no r in the source row: r of the 3CC-r default (15, looft2018) applies",
+        ),
         ("ankle_plantarflexors", "M", 0.00683, 0.00093, None, "rakshit2021", "no r: 15 applies"),
         ("ankle_plantarflexors", "any", 0.00695, 0.00096, None, "rakshit2021", "pooled"),
         ("elbow_extensors", "F", 0.01874, 0.00206, 21.22, "rakshit2021", ""),
@@ -534,34 +1217,76 @@ def fatigue_workbook() -> list[SheetData]:
         ("hand_grip", "any", 0.01235, 0.00135, 12.51, "rakshit2021", "pooled"),
     ]
     et = [
-        ("general", 21.92, -1.98, 0.814), ("ankle", 34.71, -2.06, 0.884),
-        ("trunk", 22.69, -2.27, 0.885), ("elbow", 17.98, -2.21, 0.915),
-        ("hand", 33.55, -1.61, 0.748), ("knee", 19.38, -1.88, 0.789),
+        ("general", 21.92, -1.98, 0.814),
+        ("ankle", 34.71, -2.06, 0.884),
+        ("trunk", 22.69, -2.27, 0.885),
+        ("elbow", 17.98, -2.21, 0.915),
+        ("hand", 33.55, -1.61, 0.748),
+        ("knee", 19.38, -1.88, 0.789),
         ("shoulder", 14.86, -1.83, 0.897),
     ]
     sources = [
-        ("freylaw2012", "Frey-Law LA, Looft JM, Heitsman J", 2012, "A three-compartment muscle "
-         "fatigue model accurately predicts joint-specific maximum endurance times for sustained "
-         "isometric tasks", "J Biomech 45(10):1803-1808", "Table 1",
-         "ADITYA-WORK-MAITI/hcmarl-project@5c3e0b7:CONSTANTS_AUDIT.md"),
-        ("looft2018", "Looft JM, Herkert N, Frey-Law L", 2018, "Modification of a "
-         "three-compartment muscle fatigue model to predict peak torque decline during "
-         "intermittent tasks", "J Biomech 77:16-25", "r parameter", "hcmarl CONSTANTS_AUDIT.md"),
-        ("rakshit2021", "Rakshit R et al.", 2021, "(sex- and muscle-specific 3CC parameters; "
-         "title unverified)", "J Biomech, doi 10.1016/j.jbiomech.2021.110695", "F, R, r",
-         "myosuite MUSCLE_FATIGUE_PARAMS"),
-        ("freylaw_avin2010", "Frey Law LA, Avin KG", 2010, "Endurance time is joint-specific: "
-         "a modelling and meta-analysis investigation", "Ergonomics 53(1):109-129",
-         "Table 2 (power models)", "hcmarl real_data_calibration.py"),
-        ("xia_freylaw2008", "Xia T, Frey Law LA", 2008, "A theoretical approach for modeling "
-         "peripheral muscle fatigue and recovery", "J Biomech 41(14):3046-3052", "equations",
-         "Frey-Law 2012 appendix"),
+        (
+            "freylaw2012",
+            "Frey-Law LA, Looft JM, Heitsman J",
+            2012,
+            "A three-compartment muscle "
+            "fatigue model accurately predicts joint-specific maximum endurance times for sustained "
+            "isometric tasks",
+            "J Biomech 45(10):1803-1808",
+            "Table 1",
+            "ADITYA-WORK-MAITI/hcmarl-project@5c3e0b7:CONSTANTS_AUDIT.md",
+        ),
+        (
+            "looft2018",
+            "Looft JM, Herkert N, Frey-Law L",
+            2018,
+            "Modification of a "
+            "three-compartment muscle fatigue model to predict peak torque decline during "
+            "intermittent tasks",
+            "J Biomech 77:16-25",
+            "r parameter",
+            "hcmarl CONSTANTS_AUDIT.md",
+        ),
+        (
+            "rakshit2021",
+            "Rakshit R et al.",
+            2021,
+            "(sex- and muscle-specific 3CC parameters; title unverified)",
+            "J Biomech, doi 10.1016/j.jbiomech.2021.110695",
+            "F, R, r",
+            "myosuite MUSCLE_FATIGUE_PARAMS",
+        ),
+        (
+            "freylaw_avin2010",
+            "Frey Law LA, Avin KG",
+            2010,
+            "Endurance time is joint-specific: a modelling and meta-analysis investigation",
+            "Ergonomics 53(1):109-129",
+            "Table 2 (power models)",
+            "hcmarl real_data_calibration.py",
+        ),
+        (
+            "xia_freylaw2008",
+            "Xia T, Frey Law LA",
+            2008,
+            "A theoretical approach for modeling peripheral muscle fatigue and recovery",
+            "J Biomech 41(14):3046-3052",
+            "equations",
+            "Frey-Law 2012 appendix",
+        ),
     ]
     return [
-        SheetData("three_compartment", ["region", "sex", "F_per_s", "R_per_s", "r_ratio",
-                                        "source", "note"], tc),
-        SheetData("endurance", ["region", "b0_s", "b1_ratio", "r2_ratio", "source", "note"],
-                  [(*r, "freylaw_avin2010", "ET = b0 * f^b1, f = fraction of MVC") for r in et]),
+        SheetData(
+            "three_compartment",
+            ["region", "sex", "F_per_s", "R_per_s", "r_ratio", "source", "note"],
+            tc,
+        ),
+        SheetData(
+            "endurance",
+            ["region", "b0_s", "b1_ratio", "r2_ratio", "source", "note"],
+            [(*r, "freylaw_avin2010", "ET = b0 * f^b1, f = fraction of MVC") for r in et],
+        ),
         sources_sheet(sources),
     ]
 
@@ -584,34 +1309,97 @@ def agents_workbook(groups) -> list[SheetData]:
 
     def row(name, sex, pct, note, source, **m):
         vals = {**base, **{f"{k}_ratio": v for k, v in m.items()}}
-        return [name, sex, pct, None, None, "18-25", "right", 0.0, *[vals[k] for k in mult],
-                source, note]
+        return [
+            name,
+            sex,
+            pct,
+            None,
+            None,
+            "18-25",
+            "right",
+            0.0,
+            *[vals[k] for k in mult],
+            source,
+            note,
+        ]
 
     rows = [
-        row("F05", "F", 5, "5th-percentile woman (ANSUR II), 18-25, right-handed, rested",
-            "ansur2012"),
+        row(
+            "F05",
+            "F",
+            5,
+            "5th-percentile woman (ANSUR II), 18-25, right-handed, rested",
+            "ansur2012",
+        ),
         row("F50", "F", 50, "50th-percentile woman (ANSUR II)", "ansur2012"),
         row("M50", "M", 50, "50th-percentile man (ANSUR II)", "ansur2012"),
         row("M95", "M", 95, "95th-percentile man (ANSUR II)", "ansur2012"),
-        row("dancer", "F", 50, "modelling choice: Lee et al. 1990 section 5 names a dancer vs "
+        row(
+            "dancer",
+            "F",
+            50,
+            "modelling choice: Lee et al. 1990 section 5 names a dancer vs "
             "a pianist; no data: stronger lower limb and trunk (x1.2-1.3), arms unchanged",
-            MC, ankle_plantarflexion=1.3, ankle_dorsiflexion=1.2, knee_extension=1.3,
-            knee_flexion=1.2, hip_extension=1.3, hip_flexion=1.2, lumbar_extension=1.2,
-            lumbar_flexion=1.2),
-        row("pianist", "M", 50, "modelling choice: Lee et al. 1990 section 5; no data: stronger "
-            "wrist and elbow flexors (x1.2), weaker lower limb and trunk (x0.9)", MC,
-            wrist_flexion=1.2, wrist_extension=1.2, elbow_flexion=1.1, ankle_plantarflexion=0.9,
-            knee_extension=0.9, hip_extension=0.9, lumbar_extension=0.9),
+            MC,
+            ankle_plantarflexion=1.3,
+            ankle_dorsiflexion=1.2,
+            knee_extension=1.3,
+            knee_flexion=1.2,
+            hip_extension=1.3,
+            hip_flexion=1.2,
+            lumbar_extension=1.2,
+            lumbar_flexion=1.2,
+        ),
+        row(
+            "pianist",
+            "M",
+            50,
+            "modelling choice: Lee et al. 1990 section 5; no data: stronger "
+            "wrist and elbow flexors (x1.2), weaker lower limb and trunk (x0.9)",
+            MC,
+            wrist_flexion=1.2,
+            wrist_extension=1.2,
+            elbow_flexion=1.1,
+            ankle_plantarflexion=0.9,
+            knee_extension=0.9,
+            hip_extension=0.9,
+            lumbar_extension=0.9,
+        ),
     ]
     sources = [
-        ("ansur2012", "Gordon CC et al. (author names unverified)", 2014, "2012 Anthropometric "
-         "Survey of U.S. Army Personnel", "NATICK/TR-15/007", "percentile definitions", ""),
-        ("lee1990", "Lee P, Wei S, Zhao J, Badler NI", 1990, "Strength Guided Motion",
-         "MS-CIS-90-04", "section 5 (dancer and pianist)", "shared/seed"),
+        (
+            "ansur2012",
+            "Gordon CC et al. (author names unverified)",
+            2014,
+            "2012 Anthropometric Survey of U.S. Army Personnel",
+            "NATICK/TR-15/007",
+            "percentile definitions",
+            "",
+        ),
+        (
+            "lee1990",
+            "Lee P, Wei S, Zhao J, Badler NI",
+            1990,
+            "Strength Guided Motion",
+            "MS-CIS-90-04",
+            "section 5 (dancer and pianist)",
+            "shared/seed",
+        ),
         (MC, "this project", 2026, "Modelling choice: see the row's note", "-", "-", ""),
     ]
-    head = ["name", "sex", "percentile_pct", "stature_percentile_pct", "strength_percentile_pct",
-            "age_group", "hand", "fatigue_ratio", *mult, "source", "note"]
+    head = [
+        "name",
+        "sex",
+        "percentile_pct",
+        "stature_percentile_pct",
+        "strength_percentile_pct",
+        "age_group",
+        "hand",
+        "fatigue_ratio",
+        *mult,
+        "source",
+        "note",
+    ]
     return [SheetData("agents", head, rows), sources_sheet(sources)]
 
 

@@ -1,0 +1,205 @@
+"""The ``sgm sass`` commands, driven through click's CliRunner."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from click.testing import CliRunner
+from openpyxl import load_workbook
+
+from _workbooks import edit, find_row
+from cli.main import main
+
+
+def run(*args):
+    return CliRunner().invoke(main, list(args), catch_exceptions=False)
+
+
+def test_version():
+    r = run("--version")
+    assert r.exit_code == 0 and r.output.startswith("sgm, version ")
+
+
+def test_validate_ok():
+    r = run("sass", "validate")
+    assert r.exit_code == 0
+    assert r.output.startswith("OK: 7 DOFs, 14 muscle groups, 52 curves")
+
+
+def test_validate_reports_each_problem_and_exits_2(data_copy):
+    edit(data_copy, "strength.xlsx", "curves", {"F2": "x", "G3": -1})
+    r = run("sass", "validate", "--data", str(data_copy))
+    assert r.exit_code == 2
+    lines = r.output.strip().splitlines()
+    assert "strength.xlsx!curves!F2: 'x' is not a number; expected a number (mgh in mgh)" in lines
+    assert "strength.xlsx!curves!G3: -1 must not be negative" in lines
+    assert "Traceback" not in r.output
+
+
+def test_validate_single_workbook_overrides_folder(data_copy):
+    edit(data_copy, "fatigue.xlsx", "endurance", {"B2": "long"})
+    r = run("sass", "validate", str(data_copy / "fatigue.xlsx"))
+    assert r.exit_code == 2 and "fatigue.xlsx!endurance!B2: 'long' is not a number" in r.output
+
+
+def test_query_json():
+    r = run(
+        "sass",
+        "query",
+        "--agent",
+        "female:5",
+        "--dof",
+        "knee",
+        "--direction",
+        "extension",
+        "--posture",
+        "knee=60,hip=30",
+        "--json",
+    )
+    assert r.exit_code == 0
+    out = json.loads(r.output)
+    assert set(out) == {
+        "tau_max_Nm",
+        "mean_Nm",
+        "sd_Nm",
+        "dof",
+        "direction",
+        "posture_deg",
+        "agent",
+    }
+    assert set(out["agent"]) >= {
+        "name",
+        "sex",
+        "percentile",
+        "age",
+        "hand",
+        "stature_m",
+        "mass_kg",
+    }
+    assert out["posture_deg"]["knee"] == 60 and out["posture_deg"]["ankle"] == 0
+    assert 0 < out["tau_max_Nm"] < out["mean_Nm"]  # a 5th-percentile woman is below the mean
+
+
+def test_query_velocity_lowers_concentric_strength():
+    base = [
+        "sass",
+        "query",
+        "--agent",
+        "M50",
+        "--dof",
+        "elbow",
+        "--direction",
+        "flexion",
+        "--posture",
+        "elbow=90",
+        "--json",
+    ]
+    still = json.loads(run(*base).output)["tau_max_Nm"]
+    moving = json.loads(run(*base, "--velocity", "120").output)["tau_max_Nm"]
+    assert moving < still
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--agent", "robot:5"], "sex 'robot'"),
+        (["--agent", "female:0"], "percentile 0 is outside (0, 100)"),
+        (["--agent", "female:5,age=40"], "age '40'; expected one of 18-25, 55-65, >65"),
+        (["--agent", "F50", "--dof", "neck"], "unknown DOF 'neck'"),
+        (["--agent", "F50", "--direction", "abduction"], "unknown direction of knee 'abduction'"),
+        (["--agent", "F50", "--posture", "knee=sixty"], "knee='sixty' is not a number"),
+        (["--agent", "F50", "--posture", "neck=10"], "unknown DOF 'neck'"),
+    ],
+)
+def test_query_bad_input_exits_2_with_one_message(args, message):
+    full = {"--agent": "F50", "--dof": "knee", "--direction": "flexion"}
+    it = iter(args)
+    for k in it:
+        full[k] = next(it)
+    r = run("sass", "query", *[x for kv in full.items() for x in kv])
+    assert r.exit_code == 2
+    assert message in r.output
+    assert "Traceback" not in r.output
+
+
+def test_show_table_and_csv():
+    r = run("sass", "show", "--agent", "F50")
+    assert r.exit_code == 0 and "SASS strength page: F50 (female" in r.output
+    assert r.output.count("\n") >= 14 + 4
+    c = run("sass", "show", "--agent", "M50", "--posture", "elbow=90", "--csv")
+    rows = c.output.strip().splitlines()
+    assert rows[0].startswith("joint,motion,posture_deg,tau_max_Nm") and len(rows) == 15
+
+
+def test_show_paper1990_reproduces_figure2():
+    """Lee et al. 1990, Figure 2: shoulder flexion 17.80 ft-lb, pronation 4.60 ft-lb."""
+    r = run("sass", "show", "--dataset", "paper1990", "--csv")
+    lines = r.output.strip().splitlines()
+    assert len(lines) == 15
+    flex = next(x for x in lines if x.startswith("shoulder,flexion,"))
+    assert ",17.8," in flex and "45.00,150.00,45.00,90.00" in flex
+    assert any(x.startswith("wrist,pronation,") and ",4.6," in x for x in lines)
+
+
+def test_curves_plot(tmp_path):
+    out = tmp_path / "knee.png"
+    r = run("sass", "curves", "--agent", "M50", "--dof", "knee", "-o", str(out))
+    assert r.exit_code == 0 and out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_template_refuses_overwrite_and_round_trip(tmp_path):
+    target = tmp_path / "mine"
+    r = run("sass", "template", str(target))
+    assert r.exit_code == 0 and (target / "strength.xlsx").is_file()
+    again = run("sass", "template", str(target))
+    assert again.exit_code == 2 and "--force" in again.output
+    assert run("sass", "template", str(target), "--force").exit_code == 0
+    # edit one cell: the M50 knee flexion c1, then validate and query the changed value
+    row = find_row(
+        target,
+        "strength.xlsx",
+        "curves",
+        dof="knee",
+        direction="flexion",
+        sex="M",
+        age_group="18-25",
+    )
+    q = [
+        "sass",
+        "query",
+        "--agent",
+        "M50",
+        "--dof",
+        "knee",
+        "--direction",
+        "flexion",
+        "--posture",
+        "knee=30,hip=90",
+        "--json",
+        "--data",
+        str(target),
+    ]
+    before = json.loads(run(*q).output)["tau_max_Nm"]
+    wb = load_workbook(target / "strength.xlsx")
+    c1 = wb["curves"][f"F{row}"].value
+    wb.close()
+    edit(target, "strength.xlsx", "curves", {f"F{row}": 2 * c1})
+    assert run("sass", "validate", "--data", str(target)).exit_code == 0
+    after = json.loads(run(*q).output)["tau_max_Nm"]
+    assert after == pytest.approx(2 * before, rel=1e-4)
+
+
+def test_show_needs_agent_or_dataset():
+    r = run("sass", "show")
+    assert r.exit_code == 2 and "exactly one of --agent or --dataset" in r.output
+
+
+def test_cli_reference_is_current():
+    """docs/cli.md is generated from --help (python -m cli.docs > docs/cli.md)."""
+    from pathlib import Path
+
+    from cli.docs import reference
+
+    doc = Path(__file__).resolve().parents[1] / "docs" / "cli.md"
+    assert doc.read_text() == reference(), "regenerate: python -m cli.docs > docs/cli.md"

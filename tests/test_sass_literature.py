@@ -1,0 +1,139 @@
+"""SASS against published numbers. Each test names its source; tolerances follow the print."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sass import agent_from_spec
+from sass.fatigue import endurance_time, power_endurance_time
+
+
+def posture(db, **deg):
+    return np.radians([deg.get(d, 0.0) for d in db.dofs])
+
+
+@pytest.mark.parametrize(
+    ("dof", "direction", "c3", "expected"),
+    [("hip", "extension", 0.932, 201.0), ("knee", "extension", 1.133, 203.0)],
+)
+def test_anderson2007_peak_torque_young_man(db, dof, direction, c3, expected):
+    """Anderson, Madigan & Nussbaum (2007) J Biomech 40:3105, Table 3, male 18-25.
+
+    Peak torque = c1·m·g·h for a 73 kg, 1.74 m young man: hip extension 0.161 → 201 N·m,
+    knee extension 0.163 → 203 N·m (data-sources.md §1.1, printed to 1 N·m).
+    """
+    a = agent_from_spec("male:50,stature=1.74,mass=73", db)
+    q = posture(db, **{dof: np.degrees(c3)})
+    assert a.tau_max(dof, direction, q) == pytest.approx(expected, abs=0.6)
+
+
+def test_anderson2007_plantarflexion_off_peak(db):
+    """Anderson 2007 Table 3 plantarflexion M 18-25 (c1 0.095, c2 1.391, c3 0.408 rad): the
+    peak (118 N·m for 73 kg, 1.74 m) lies beyond the 20° dorsiflexion limit, so at 15° the
+    torque is 0.095·m·g·h·cos(1.391·(0.2618 − 0.408)) = 118.38·0.9794 = 115.9 N·m (knee
+    straight)."""
+    a = agent_from_spec("male:50,stature=1.74,mass=73", db)
+    tau = a.tau_max("ankle", "plantarflexion", posture(db, ankle=15))
+    assert tau == pytest.approx(
+        0.095 * 73 * 9.81 * 1.74 * np.cos(1.391 * (np.radians(15) - 0.408))
+    )
+    assert tau == pytest.approx(115.9, abs=0.05)
+
+
+def test_anderson2007_percentile_uses_c1_sd(db):
+    """Anderson 2007 Table 3 hip extension M 18-25: c1 = 0.161 ± 0.049; at z = −1.644853 (5th
+    percentile, 3DSSPP zscores.hpp) c1 = 0.080403, so the peak is 0.080403·m·g·h."""
+    a = agent_from_spec("male:50,stature=1.74,mass=73,strength_pct=5", db)
+    q = posture(db, hip=np.degrees(0.932))
+    assert a.tau_max("hip", "extension", q) == pytest.approx(0.080403 * 73 * 9.81 * 1.74, rel=1e-4)
+
+
+@pytest.mark.parametrize(
+    ("segment", "sex", "mass", "com", "length"),
+    [
+        ("thigh", "M", 14.16, 40.95, 0.4222),
+        ("thigh", "F", 14.78, 36.12, 0.3685),
+        ("trunk", "M", 43.46, 44.86, 0.5319),
+        ("head", "F", 6.68, 58.94, 0.2002),
+        ("forearm", "F", 1.38, 45.59, 0.2643),
+        ("foot", "M", 1.37, 44.15, 0.2581),
+    ],
+)
+def test_deleva1996_table4(db, segment, sex, mass, com, length):
+    """de Leva (1996) J Biomech 29:1223, Table 4: mass %, CoM % from the origin, length [m]."""
+    row = db.segment_inertia[(segment, sex)]
+    assert (row["mass"], row["com"], row["length"]) == (mass, com, length)
+
+
+def test_deleva1996_mass_fractions_sum_to_body(db):
+    """de Leva 1996 Table 4: head + trunk + 2×(upper arm, forearm, hand, thigh, shank, foot)
+    is the whole body, 100 % ± 0.1 % for both sexes (the published fractions are rounded)."""
+    for sex in ("M", "F"):
+        m = {
+            s: db.segment_inertia[(s, sex)]["mass"]
+            for s in ("head", "trunk", "upper_arm", "forearm", "hand", "thigh", "shank", "foot")
+        }
+        total = (
+            m["head"]
+            + m["trunk"]
+            + 2 * sum(m[s] for s in ("upper_arm", "forearm", "hand", "thigh", "shank", "foot"))
+        )
+        assert total == pytest.approx(100.0, abs=0.1)
+
+
+@pytest.mark.parametrize(
+    ("spec", "published_m"),
+    [
+        ("F05", 1.525),
+        ("F50", 1.626),
+        ("M50", 1.755),
+        ("M95", 1.870),
+        ("female:95", 1.740),
+        ("male:5", 1.648),
+    ],
+)
+def test_ansur2_percentile_statures(db, spec, published_m):
+    """ANSUR II (Gordon et al. 2014) empirical percentiles, computed from the public data
+    (data-sources.md §3.3a): the normal model mean + z·SD lies within 0.5 % of them."""
+    assert float(agent_from_spec(spec, db).stature_m) == pytest.approx(published_m, rel=0.005)
+
+
+def test_tsunoda1993_elbow_flexion_by_sex(db):
+    """Tsunoda et al. (1993) Eur J Appl Physiol 66:235: elbow flexion peak 69.5 N·m at 60°
+    (men) and 35.4 N·m at 90° (women); the 50th-percentile agents reproduce them (the curves
+    were scaled to these points)."""
+    m = agent_from_spec("M50", db).tau_max("elbow", "flexion", posture(db, elbow=60))
+    f = agent_from_spec("F50", db).tau_max("elbow", "flexion", posture(db, elbow=90))
+    assert (m, f) == (pytest.approx(69.5, abs=0.05), pytest.approx(35.4, abs=0.05))
+
+
+def test_delp1996_wrist_extension_grid(db):
+    """Delp et al. (1996) J Biomech 29:1371: wrist extension 7.1 ± 2.1 N·m, flat from 30°
+    flexion to 70° extension (men)."""
+    s = agent_from_spec("M50", db).strength("wrist", "extension", posture(db, wrist=-20))
+    assert (float(s.tau_max), float(s.sd)) == (pytest.approx(7.1), pytest.approx(2.1))
+
+
+REGIONS = ["ankle", "knee", "trunk", "shoulder", "elbow", "hand"]
+
+
+def test_freylaw2012_3cc_matches_power_models(db):
+    """The 3CC-r model with Frey-Law et al. (2012) Table 1 F, R predicts endurance times within
+    −46 % … +39 % of the Frey-Law & Avin (2010) Table 2 power curves at 20/50/80 % MVC, the band
+    reported in data-sources.md §2.2 (the meta-analysis 95 % band is 29–47 %)."""
+    F, R, r = np.array([db.fatigue[(reg, "any")] for reg in REGIONS]).T
+    b0, b1 = np.array([db.endurance[reg][:2] for reg in REGIONS]).T
+    f = np.array([[0.2], [0.5], [0.8]])
+    ratio = endurance_time(f, F, R, r) / power_endurance_time(f, b0, b1)
+    assert ratio.shape == (3, 6)
+    assert np.all((ratio > 1 - 0.47) & (ratio < 1 + 0.40))
+
+
+def test_freylaw2012_elbow_50pct_endurance(db):
+    """data-sources.md §2.2 [computed]: elbow at 50 % MVC, 3CC 116 s vs power curve 83 s."""
+    F, R, r = db.fatigue[("elbow", "any")]
+    assert float(endurance_time(0.5, F, R, r)) == pytest.approx(116, abs=1)
+    assert float(power_endurance_time(0.5, *db.endurance["elbow"][:2])) == pytest.approx(
+        83.2, abs=0.1
+    )

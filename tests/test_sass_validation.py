@@ -1,0 +1,197 @@
+"""Bad workbooks: every problem is reported with its file!sheet!cell, the value and what was
+expected, all at once. Fixtures write the broken workbooks from a copy of the shipped ones."""
+
+from __future__ import annotations
+
+import hashlib
+
+import pytest
+from openpyxl import load_workbook
+
+from _workbooks import edit, find_row
+from sass import WorkbookError, load_database
+from sass.agent import agent_from_spec
+from sass.errors import AgentSpecError
+
+
+def problems(folder) -> list[str]:
+    with pytest.raises(WorkbookError) as info:
+        load_database(folder)
+    return [str(p) for p in info.value.problems]
+
+
+def test_shipped_data_is_valid(db):
+    assert db.counts["muscle groups"] == 14 and db.counts["DOFs"] == 7
+
+
+def test_missing_sheet(data_copy):
+    wb = load_workbook(data_copy / "strength.xlsx")
+    del wb["neighbours"]
+    wb.save(data_copy / "strength.xlsx")
+    assert any(
+        p.startswith("strength.xlsx!neighbours: missing sheet 'neighbours'")
+        for p in problems(data_copy)
+    )
+
+
+def test_missing_column(data_copy):
+    edit(data_copy, "strength.xlsx", "curves", {"I1": None})
+    assert "strength.xlsx!curves!A1: missing column 'c3_<rad, deg>'" in problems(data_copy)
+
+
+def test_non_numeric_and_empty_cells(data_copy):
+    edit(data_copy, "strength.xlsx", "curves", {"F2": "strong", "H3": None})
+    found = problems(data_copy)
+    assert any(
+        p.startswith("strength.xlsx!curves!F2: 'strong' is not a number; expected a number (mgh")
+        for p in found
+    )
+    assert any(
+        p.startswith("strength.xlsx!curves!H3: empty cell; expected a number") for p in found
+    )
+
+
+@pytest.mark.parametrize(
+    ("sheet", "cell", "value"), [("curves", "F5", -0.1), ("curves", "F6", 0), ("grids", "I2", 0.0)]
+)
+def test_negative_or_zero_strength(data_copy, sheet, cell, value):
+    edit(data_copy, "strength.xlsx", sheet, {cell: value})
+    assert f"strength.xlsx!{sheet}!{cell}: {value:g} must be greater than 0" in problems(data_copy)
+
+
+def test_unsorted_grid_axis(data_copy):
+    edit(data_copy, "strength.xlsx", "grids", {"F2": 45.0, "F3": 0.0})
+    assert (
+        "strength.xlsx!grids!F3: grid axis not sorted: 0 deg after 45 deg; expected "
+        "increasing angles"
+    ) in problems(data_copy)
+
+
+def test_duplicate_grid_point(data_copy):
+    edit(data_copy, "strength.xlsx", "grids", {"F5": -70.0})
+    assert (
+        "strength.xlsx!grids!F5: duplicate grid point -70 deg; expected each angle once"
+        in problems(data_copy)
+    )
+
+
+def test_unknown_dof_group_and_source(data_copy):
+    edit(
+        data_copy, "strength.xlsx", "curves", {"A2": "neck", "B4": "abduction", "M6": "nobody2020"}
+    )
+    found = problems(data_copy)
+    assert any(
+        p.startswith(
+            "strength.xlsx!curves!A2: unknown DOF 'neck'; expected one of ankle, knee, hip"
+        )
+        for p in found
+    )
+    assert any(
+        p.startswith(
+            "strength.xlsx!curves!B4: unknown muscle group 'abduction' of hip;"
+            " expected one of flexion, extension"
+        )
+        for p in found
+    )
+    assert any(
+        p.startswith("strength.xlsx!curves!M6: unknown source key 'nobody2020'") for p in found
+    )
+
+
+@pytest.mark.parametrize("value", [0, 100, 130])
+def test_percentile_outside_open_interval(data_copy, value):
+    row = find_row(data_copy, "agents.xlsx", "agents", name="M95")
+    edit(data_copy, "agents.xlsx", "agents", {f"C{row}": value})
+    assert f"agents.xlsx!agents!C{row}: percentile {value:g} is outside (0, 100)" in problems(
+        data_copy
+    )
+
+
+def test_percentile_spec_outside_open_interval(db):
+    with pytest.raises(AgentSpecError, match=r"percentile 100 is outside \(0, 100\)"):
+        agent_from_spec("female:100", db)
+
+
+def test_unit_that_does_not_match(data_copy):
+    edit(data_copy, "strength.xlsx", "curves", {"I1": "c3_Nm"})
+    assert (
+        "strength.xlsx!curves!I1: header 'c3_Nm': unit 'Nm' does not fit angle; expected "
+        "c3_<unit> with unit one of rad, deg"
+    ) in problems(data_copy)
+
+
+def test_degrees_header_is_converted(data_copy, db):
+    """A header's unit is honoured: the same c3 written in degrees gives the same curve."""
+    row = find_row(
+        data_copy,
+        "strength.xlsx",
+        "curves",
+        dof="knee",
+        direction="extension",
+        sex="M",
+        age_group="18-25",
+    )
+    wb = load_workbook(data_copy / "strength.xlsx")
+    ws = wb["curves"]
+    ws["I1"] = "c3_deg"
+    for r in range(2, ws.max_row + 1):
+        if ws[f"I{r}"].value is not None:
+            ws[f"I{r}"] = ws[f"I{r}"].value * 180 / 3.141592653589793
+    wb.save(data_copy / "strength.xlsx")
+    edited = load_database(data_copy)
+    key = ("knee_extension", "M", "18-25")
+    assert edited.resolved[key].model.c3 == pytest.approx(db.resolved[key].model.c3)
+    assert row > 1
+
+
+@pytest.mark.parametrize("count", [1, 3])
+def test_dof_without_exactly_two_groups(data_copy, count):
+    ws_file = data_copy / "strength.xlsx"
+    wb = load_workbook(ws_file)
+    ws = wb["muscle_groups"]
+    if count == 3:
+        ws.append(["knee", "hyperextension", "-", "knee", "curve", "no", "anderson2007", ""])
+    else:
+        ws["A4"] = "ankle"  # knee flexion becomes an ankle group: the knee keeps one
+    wb.save(ws_file)
+    found = problems(data_copy)
+    assert any("DOF 'knee' has" in p and "expected exactly two" in p for p in found)
+
+
+def test_every_problem_reported_at_once(data_copy):
+    edit(data_copy, "strength.xlsx", "curves", {"F2": "x", "G3": -1, "M4": "nope"})
+    edit(data_copy, "fatigue.xlsx", "three_compartment", {"C2": "fast"})
+    found = problems(data_copy)
+    assert {p.split(":")[0] for p in found} >= {
+        "strength.xlsx!curves!F2",
+        "strength.xlsx!curves!G3",
+        "fatigue.xlsx!three_compartment!C2",
+    }
+
+
+def test_not_an_xlsx_file(data_copy):
+    (data_copy / "fatigue.xlsx").write_text("not a workbook")
+    assert any(
+        p.startswith("fatigue.xlsx: cannot be read as an xlsx workbook")
+        for p in problems(data_copy)
+    )
+
+
+def test_loading_never_writes(data_copy):
+    digest = {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in data_copy.iterdir()}
+    mtimes = {p.name: p.stat().st_mtime_ns for p in data_copy.iterdir()}
+    db = load_database(data_copy)
+    agent_from_spec("M50", db).tau_max("knee", "flexion", [0.1] * 7)
+    assert {
+        p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in data_copy.iterdir()
+    } == digest
+    assert {p.name: p.stat().st_mtime_ns for p in data_copy.iterdir()} == mtimes
+
+
+def test_cache_follows_modification(data_copy):
+    first = load_database(data_copy)
+    assert load_database(data_copy) is first
+    row = find_row(data_copy, "agents.xlsx", "agents", name="M95")
+    edit(data_copy, "agents.xlsx", "agents", {f"C{row}": 90})
+    again = load_database(data_copy)
+    assert again is not first and again.agents["M95"]["percentile"] == 90
