@@ -379,6 +379,27 @@ class _Builder:
             if self.axis_problem(rows, angles, "neighbour_angle"):
                 continue
             neighbours[key].append(Factor(nb, _ro(angles), _ro([f for _, f, *_ in rows])))
+        for g in self.groups:
+            grid_nb = {
+                getattr(res.model, "neighbour", None)
+                for (name, _, _), res in resolved.items()
+                if name == g.name
+            } - {None}
+            for f in neighbours.get(g.name, ()):
+                if f.neighbour in grid_nb:
+                    row = next(
+                        k
+                        for k, r in enumerate(mg.rows)
+                        if r["dof"] == g.dof and r["direction"] == g.direction
+                    )
+                    self.bad(
+                        mg,
+                        row,
+                        "model",
+                        f"{g.name}: grid {g.model!r} and the neighbours "
+                        f"sheet both give the {f.neighbour} angle effect; this counts the "
+                        f"{f.neighbour} dependence twice; expected one of them",
+                    )
         hand = {}
         for table, i, r in self.rows(S, "handedness"):
             key = self.group_of(table, i, r)

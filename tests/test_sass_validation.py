@@ -195,3 +195,58 @@ def test_cache_follows_modification(data_copy):
     edit(data_copy, "agents.xlsx", "agents", {f"C{row}": 90})
     again = load_database(data_copy)
     assert again is not first and again.agents["M95"]["percentile"] == 90
+
+
+def test_two_dimensional_grid_from_a_workbook(data_copy):
+    """A user's own-angle × neighbour-angle grid is exact at its points through tau_max, and a
+    neighbour factor on the same neighbour would count it twice, which validation refuses."""
+    import numpy as np
+    from openpyxl import load_workbook as open_wb
+
+    path = data_copy / "strength.xlsx"
+    wb = open_wb(path)
+    ws = wb["grids"]
+    points = {}
+    for nb in (0.0, 45.0, 90.0):
+        for own in (0.0, 60.0, 120.0):
+            tau = 50.0 + own / 2 - nb / 3
+            points[(own, nb)] = tau
+            ws.append(
+                [
+                    "elbow_by_shoulder",
+                    "elbow",
+                    "flexion",
+                    "any",
+                    "any",
+                    own,
+                    "shoulder",
+                    nb,
+                    tau,
+                    0.2 * tau,
+                    None,
+                    "modelling_choice",
+                    "test grid",
+                ]
+            )
+    mg = wb["muscle_groups"]
+    row = next(
+        r
+        for r in range(2, mg.max_row + 1)
+        if mg[f"A{r}"].value == "elbow" and mg[f"B{r}"].value == "flexion"
+    )
+    mg[f"E{row}"] = "elbow_by_shoulder"
+    wb.save(path)
+    assert any("counts the shoulder dependence twice" in p for p in problems(data_copy))
+
+    wb = open_wb(path)
+    nbs = wb["neighbours"]
+    for r in range(nbs.max_row, 1, -1):
+        if nbs[f"A{r}"].value == "elbow":
+            nbs.delete_rows(r)
+    wb.save(path)
+    a = agent_from_spec("F50", load_database(data_copy))
+    for (own, nb), tau in points.items():
+        s = a.strength("elbow", "flexion", np.radians([0, 0, 0, 0, nb, own, 0]))
+        assert (float(s.tau_max), float(s.sd)) == (pytest.approx(tau), pytest.approx(0.2 * tau))
+    between = a.tau_max("elbow", "flexion", np.radians([0, 0, 0, 0, 20, 30, 0]))
+    assert 50.0 - 45 / 3 < between < 50.0 + 60 / 2
