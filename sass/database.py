@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from .errors import Problem, UnknownNameError, WorkbookError
+from .figure import parse_figures
 from .paths import default_data_dir
 from .schema import AGE_GROUPS, SEXES, WORKBOOKS
 from .workbook import Table, read_workbook
@@ -110,6 +111,8 @@ class Database:
     fatigue: dict[tuple[str, str], tuple[float, float, float]]  # (region, sex) -> F, R, r
     endurance: dict[str, tuple[float, float, float]]
     agents: dict[str, dict[str, Any]]
+    reference_stature: dict[str, float]
+    figures: dict[str, Any]
     counts: dict[str, int] = field(default_factory=dict)
 
     # -- lookups -------------------------------------------------------------------------
@@ -484,6 +487,19 @@ class _Builder:
             r["region"]: (r["b0"], r["b1"], r["r2"]) for _, _, r in self.rows(F, "endurance")
         }
         agents = self.agents()
+        ref = {r["sex"]: r["stature"] for _, _, r in self.rows(A, "reference_subjects")}
+        for sex in SEXES:
+            if sex not in ref:
+                t = self.t[A]["reference_subjects"]
+                self.problems.append(Problem(t.file, t.sheet, "A1", f"no row for sex {sex!r}"))
+        for sheet in ("figures", "landmarks", "links", "masses", "points"):
+            for _ in self.rows("figures.xlsx", sheet):  # source keys
+                pass
+        measures = {m for m, _ in lengths}
+        segments = {s for s, _ in inertia}
+        figures = parse_figures(
+            self.t["figures.xlsx"], self.problems, self.dofs, measures, segments, self.bad
+        )
         counts = {
             "DOFs": len(self.dofs),
             "muscle groups": len(self.groups),
@@ -491,6 +507,7 @@ class _Builder:
             "grid points": len(self.t[S]["grids"].rows),
             "neighbour factors": len(self.t[S]["neighbours"].rows),
             "agents": len(agents),
+            "figures": len(figures),
             "sources": sum(len(v) for v in self.sources.values()),
         }
         return Database(
@@ -511,6 +528,8 @@ class _Builder:
             fatigue=fatigue,
             endurance=endurance,
             agents=agents,
+            reference_stature=ref,
+            figures=figures,
             counts=counts,
         )
 

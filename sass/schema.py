@@ -252,6 +252,16 @@ ANTHROPOMETRY = (
         ),
     ),
     Sheet("rom", (text("dof"), num("lower", "angle"), num("upper", "angle"), SOURCE, NOTE)),
+    Sheet(
+        "reference_subjects",
+        (
+            text("sex", choices=SEXES),
+            num("stature", "length", positive=True),
+            num("mass", "mass", positive=True),
+            SOURCE,
+            NOTE,
+        ),
+    ),
     SOURCES,
 )
 
@@ -301,10 +311,73 @@ AGENTS = (
     SOURCES,
 )
 
+FIGURES = (
+    Sheet(
+        "figures",
+        (
+            text("figure"),
+            text("description"),
+            text("end_effector"),
+            text("seat", blank=True),
+            SOURCE,
+            NOTE,
+        ),
+    ),
+    Sheet(
+        "landmarks",
+        (
+            text("figure"),
+            text("landmark"),
+            text("relative_to"),
+            text("measure"),
+            text("axis", choices=("x", "y", "z")),
+            num("scale", "ratio"),
+            SOURCE,
+            NOTE,
+        ),
+    ),
+    Sheet(
+        "links",
+        (
+            text("figure"),
+            text("joint"),
+            text("parent"),
+            text("strength_dof"),
+            text("side", choices=("right", "left", "none")),
+            num("limbs", "count", positive=True),
+            num("axis_x", "ratio"),
+            num("axis_y", "ratio"),
+            num("axis_z", "ratio"),
+            text("at"),
+            SOURCE,
+            NOTE,
+        ),
+    ),
+    Sheet(
+        "masses",
+        (
+            text("figure"),
+            text("joint"),
+            text("segment"),
+            num("count", "count", positive=True),
+            text("origin"),
+            text("end"),
+            SOURCE,
+            NOTE,
+        ),
+    ),
+    Sheet(
+        "points",
+        (text("figure"), text("point"), text("joint"), text("landmark"), SOURCE, NOTE),
+    ),
+    SOURCES,
+)
+
 #: Workbook file name to its sheets. Every shipped data set has exactly these four files.
 WORKBOOKS: dict[str, tuple[Sheet, ...]] = {
     "strength.xlsx": STRENGTH,
     "anthropometry.xlsx": ANTHROPOMETRY,
     "fatigue.xlsx": FATIGUE,
     "agents.xlsx": AGENTS,
+    "figures.xlsx": FIGURES,
 }

@@ -33,8 +33,9 @@ def _frozen(value, dtype=float) -> np.ndarray:
 def _check_trailing(name: str, array: np.ndarray, trailing: tuple[int, ...]) -> tuple:
     k = len(trailing)
     if array.ndim < k or array.shape[array.ndim - k :] != trailing:
-        raise ValueError(f"{name} must have shape (..., {', '.join(map(str, trailing))}), "
-                         f"got {array.shape}")
+        raise ValueError(
+            f"{name} must have shape (..., {', '.join(map(str, trailing))}), got {array.shape}"
+        )
     return array.shape[: array.ndim - k]
 
 
@@ -153,7 +154,9 @@ class Body:
         try:
             np.broadcast_shapes(*shapes)
         except ValueError:
-            raise ValueError(f"batch shapes of the body arrays do not broadcast: {shapes}") from None
+            raise ValueError(
+                f"batch shapes of the body arrays do not broadcast: {shapes}"
+            ) from None
 
         support = np.zeros((n, n), dtype=bool)
         for i, p in enumerate(parent):

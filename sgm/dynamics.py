@@ -25,9 +25,9 @@ from sgm.kinematics import (
     _cross,
     _joint_array,
     _link_coms,
+    _matvec,
     _motion_subspace,
     _resolve_point,
-    _skew,
     _world_point,
     forward_kinematics,
 )
@@ -54,16 +54,16 @@ ExternalForce = (
 )
 
 
-def _spatial_inertia(body: Body, frames: Frames) -> np.ndarray:
-    """Link spatial inertias (..., n, 6, 6) in the world frame about the world origin."""
-    c = _skew(_link_coms(body, frames))
-    m = body.mass[..., None, None]
-    rot = frames.R @ body.inertia @ np.swapaxes(frames.R, -1, -2)
-    # Featherstone eq. 2.63 rearranged for (linear; angular) ordering: h = m (v + w x c),
-    # angular momentum about the origin = I_c w + c x h.
-    top = np.concatenate((np.broadcast_to(m * np.eye(3), c.shape), -m * c), axis=-1)
-    bottom = np.concatenate((m * c, rot - m * (c @ c)), axis=-1)
-    return np.concatenate((top, bottom), axis=-2)
+def _apply_inertia(body: Body, frames: Frames, coms: np.ndarray, motion: np.ndarray):
+    """Link spatial inertias (world frame, about the origin) times motions (..., n, 6).
+
+    With COM c: force ``m (v + w x c)``, moment ``c x force + I_c w`` (Featherstone 2008,
+    eq. 2.63, in (linear; angular) order); ``I_c w`` is applied as ``R I (R^T w)``.
+    """
+    v, w = motion[..., :3], motion[..., 3:]
+    force = body.mass[..., None] * (v + _cross(w, coms))
+    spin = _matvec(frames.R, _matvec(body.inertia, _matvec(np.swapaxes(frames.R, -1, -2), w)))
+    return np.concatenate((force, _cross(coms, force) + spin), axis=-1)
 
 
 def _external_wrenches(
@@ -125,11 +125,12 @@ def inverse_dynamics(
     s_qdot = s * qdot[..., None]
     v = support @ s_qdot
     # Gravity enters as a fictitious upward acceleration of the base.
-    base_acc = np.concatenate((-np.asarray(gravity, dtype=float), np.zeros(3)), axis=-1)
+    gravity = np.asarray(gravity, dtype=float)
+    base_acc = np.concatenate((-gravity, np.zeros_like(gravity)), axis=-1)
     a = base_acc[..., None, :] + support @ (s * qddot[..., None] + _crm(v, s_qdot))
-    inertia = _spatial_inertia(body, frames)
-    momentum = (inertia @ v[..., None])[..., 0]
-    f = (inertia @ a[..., None])[..., 0] + _crf(v, momentum)
+    coms = _link_coms(body, frames)
+    momentum = _apply_inertia(body, frames, coms, v)
+    f = _apply_inertia(body, frames, coms, a) + _crf(v, momentum)
     for link, wrench in _external_wrenches(body, frames, f_ext or ()):
         f = f - np.where(np.arange(body.n_dof)[:, None] == link, wrench[..., None, :], 0.0)
     # Force transmitted by joint i = sum over the subtree of link i.
@@ -154,11 +155,26 @@ def mass_matrix(body: Body, q: np.ndarray) -> np.ndarray:
     frames = forward_kinematics(body, q)
     support = body.support.astype(float)
     s = _motion_subspace(body, frames)
-    inertia = _spatial_inertia(body, frames)
-    composite = np.einsum("ki,...kab->...iab", support, inertia)
-    f = (composite @ s[..., None])[..., 0]
-    # M_ij = S_j . (I^c_i S_i) for j on the support of i; the rest follows from symmetry.
-    lower = np.einsum("...ia,...ja->...ij", f, s) * support
+    # Spatial inertia about the origin as mass m, first moment h = m c and rotational
+    # inertia J = I_c + m (|c|^2 1 - c c^T); all three add up over a subtree.
+    coms = _link_coms(body, frames)
+    mass = body.mass
+    moment = mass[..., None] * coms
+    shift = np.einsum("...i,...i->...", coms, coms)[..., None, None] * np.eye(3)
+    rotational = frames.R @ body.inertia @ np.swapaxes(frames.R, -1, -2)
+    rotational = rotational + mass[..., None, None] * (
+        shift - coms[..., :, None] * coms[..., None, :]
+    )
+    mass, moment = support.T @ mass[..., None], support.T @ moment
+    flat = rotational.reshape(*rotational.shape[:-2], 9)  # matmul sums ~5x faster than einsum
+    rotational = (support.T @ flat).reshape(rotational.shape)
+    # Composite-inertia force for a unit rate of each joint, f_i = I^c_i S_i.
+    v, w = s[..., :3], s[..., 3:]
+    f = np.concatenate(
+        (mass * v - _cross(moment, w), _cross(moment, v) + _matvec(rotational, w)), axis=-1
+    )
+    # M_ij = S_j . f_i for j on the support of i; the rest follows from symmetry.
+    lower = (f @ np.swapaxes(s, -1, -2)) * support
     return lower + np.swapaxes(lower, -1, -2) - lower * np.eye(body.n_dof)
 
 
@@ -170,9 +186,7 @@ def bias_forces(
     return inverse_dynamics(body, q, qdot, np.zeros_like(qdot), gravity)
 
 
-def gravity_torques(
-    body: Body, q: np.ndarray, gravity: Sequence[float] = GRAVITY
-) -> np.ndarray:
+def gravity_torques(body: Body, q: np.ndarray, gravity: Sequence[float] = GRAVITY) -> np.ndarray:
     """Torques ``g(q)`` the joints must produce to hold the posture still, (..., n) [N m]."""
     q = _joint_array(body, q, "q")
     zero = np.zeros_like(q)

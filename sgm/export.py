@@ -22,8 +22,14 @@ __all__ = ["to_mjcf", "to_urdf"]
 # URDF requires effort and velocity limits; Body carries none, so these are placeholders.
 _EFFORT_PLACEHOLDER = 1000.0  # [N m]
 _VELOCITY_PLACEHOLDER = 100.0  # [rad/s]
-_URDF_INERTIA = {"ixx": (0, 0), "ixy": (0, 1), "ixz": (0, 2), "iyy": (1, 1), "iyz": (1, 2),
-                 "izz": (2, 2)}
+_URDF_INERTIA = {
+    "ixx": (0, 0),
+    "ixy": (0, 1),
+    "ixz": (0, 2),
+    "iyy": (1, 1),
+    "iyz": (1, 2),
+    "izz": (2, 2),
+}
 
 
 def _fmt(values: Iterable[float] | float) -> str:
@@ -178,8 +184,16 @@ def to_mjcf(
             pos=_fmt(body.com[i]),
             mass=_fmt(body.mass[i]),
             # MuJoCo order: Ixx Iyy Izz Ixy Ixz Iyz.
-            fullinertia=_fmt([inertia[0, 0], inertia[1, 1], inertia[2, 2], inertia[0, 1],
-                              inertia[0, 2], inertia[1, 2]]),
+            fullinertia=_fmt(
+                [
+                    inertia[0, 0],
+                    inertia[1, 1],
+                    inertia[2, 2],
+                    inertia[0, 1],
+                    inertia[0, 2],
+                    inertia[1, 2],
+                ]
+            ),
         )
         elements[i] = element
     for point, (link_index, offset) in body.points.items():

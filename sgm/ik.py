@@ -22,6 +22,7 @@ __all__ = ["IKResult", "solve_ik"]
 # stuck (target out of reach, or a limit-induced local minimum) and stops early.
 _PATIENCE = 20
 _PROGRESS_M = 1e-9
+_MAX_DAMPING = 1e3  # [m]; steps are negligible long before this
 
 
 @dataclass(frozen=True, eq=False)
@@ -50,45 +51,50 @@ class IKResult:
 
 
 def _dls_step(
-    jac: np.ndarray, weight: np.ndarray, error: np.ndarray, damping: float
+    jac: np.ndarray, weight: np.ndarray, error: np.ndarray, damping: np.ndarray
 ) -> np.ndarray:
     """Weighted damped least squares: ``W J^T (J W J^T + damping^2 I)^-1 error``."""
     wjt = weight[..., :, None] * np.swapaxes(jac, -1, -2)
-    y = np.linalg.solve(jac @ wjt + damping**2 * np.eye(3), error[..., None])
-    return (wjt @ y)[..., 0]
+    regular = jac @ wjt + (damping**2)[..., None, None] * np.eye(3)
+    return (wjt @ np.linalg.solve(regular, error[..., None]))[..., 0]
 
 
 def _descend(body, q, target, link, offset, w, damping, max_iter, tol, max_step):
-    """DLS iterations from ``q``; returns each member's best iterate."""
+    """Monotone DLS iterations from ``q``: returns q, position, error and iteration counts."""
+
+    def evaluate(q):
+        x, linear, _ = _point_jacobian(body, forward_kinematics(body, q), link, offset)
+        return x, np.swapaxes(linear, -1, -2), np.linalg.norm(target - x, axis=-1)
+
     batch = target.shape[:-1]
-    best_q = q
-    best_x = np.zeros(target.shape)
-    best_err = np.full(batch, np.inf)
+    x, jac, err = evaluate(q)
+    lam = np.full(batch, damping)
     stale = np.zeros(batch, dtype=int)
     iterations = np.zeros(batch, dtype=int)
-    running = np.ones(batch, dtype=bool)
-    for iteration in range(max_iter + 1):
-        x, linear, _ = _point_jacobian(body, forward_kinematics(body, q), link, offset)
-        error = target - x
-        err = np.linalg.norm(error, axis=-1)
-        improved = err < best_err - _PROGRESS_M
-        best_q = np.where(improved[..., None], q, best_q)
-        best_x = np.where(improved[..., None], x, best_x)
-        best_err = np.where(improved, err, best_err)
-        stale = np.where(improved, 0, stale + 1)
-        running = running & (best_err > tol) & (stale < _PATIENCE)
-        if iteration == max_iter or not running.any():
+    running = err > tol
+    for _ in range(max_iter):
+        if not running.any():
             break
         iterations = iterations + running
-        step = error * np.minimum(1.0, max_step / np.maximum(err, 1e-300))[..., None]
-        jac = np.swapaxes(linear, -1, -2)
-        dq = _dls_step(jac, w, step, damping)
+        step = (target - x) * np.minimum(1.0, max_step / np.maximum(err, 1e-300))[..., None]
+        dq = _dls_step(jac, w, step, lam)
         # Joints pinned on a limit would only waste the step: re-solve without them.
         blocked = ((q <= body.lower) & (dq < 0)) | ((q >= body.upper) & (dq > 0))
         if blocked.any():
-            dq = _dls_step(jac, np.where(blocked, 0.0, w), step, damping)
-        q = np.where(running[..., None], np.clip(q + dq, body.lower, body.upper), q)
-    return best_q, best_x, best_err, iterations
+            dq = _dls_step(jac, np.where(blocked, 0.0, w), step, lam)
+        q_try = np.clip(q + dq, body.lower, body.upper)
+        x_try, jac_try, err_try = evaluate(q_try)
+        # Levenberg-Marquardt control: keep only improving steps, damp harder after a
+        # failed one, relax back towards ``damping`` after a success.
+        accept = running & (err_try < err)
+        stale = np.where(accept & (err - err_try > _PROGRESS_M), 0, stale + 1)
+        q = np.where(accept[..., None], q_try, q)
+        x = np.where(accept[..., None], x_try, x)
+        jac = np.where(accept[..., None, None], jac_try, jac)
+        err = np.where(accept, err_try, err)
+        lam = np.where(accept, np.maximum(0.5 * lam, damping), np.minimum(4.0 * lam, _MAX_DAMPING))
+        running = running & (err > tol) & (stale < _PATIENCE)
+    return q, x, err, iterations
 
 
 def solve_ik(
@@ -101,7 +107,7 @@ def solve_ik(
     max_iter: int = 200,
     tol: float = 1e-4,
     active: np.ndarray | None = None,
-    max_step: float = 0.3,
+    max_step: float = 0.2,
     restarts: int = 8,
     seed: int = 0,
     strict: bool = True,
@@ -109,10 +115,13 @@ def solve_ik(
     """Move a body point to a target position.
 
     Each iteration takes the weighted damped-least-squares step
-    ``dq = W J^T (J W J^T + damping^2 I)^-1 e`` towards the (length-clamped) error ``e``,
-    re-solves without the joints that sit on a limit and push outward, and clips ``q`` to the
-    limits. Joint limits create local minima; members stuck in one are restarted from
-    seeded random postures (movable joints only), so results stay deterministic.
+    ``dq = W J^T (J W J^T + lambda^2 I)^-1 e`` towards the (length-clamped) error ``e``,
+    re-solves without the joints that sit on a limit and push outward, clips ``q`` to the
+    limits and keeps the step only if it reduces the error; ``lambda`` adapts per member
+    (Levenberg-Marquardt), never below ``damping``. The error therefore decreases
+    monotonically, and for an unreachable target the result is the closest point found.
+    Joint limits create local minima; members stuck in one are restarted from seeded random
+    postures (movable joints only), so results stay deterministic.
 
     Parameters
     ----------
@@ -126,9 +135,10 @@ def solve_ik(
     weights : array_like, shape (..., n), optional
         Non-negative joint weights; larger moves more, 0 freezes the joint. Default all 1.
     damping : float
-        Damping ``lambda`` [m]; trades accuracy near singularities for stability.
+        Smallest damping ``lambda`` [m]; trades convergence speed for stability near
+        singularities.
     max_iter : int
-        Iteration bound per attempt.
+        Iteration bound per attempt (one forward-kinematics evaluation each).
     tol : float
         Convergence threshold on the position error [m].
     active : array_like of bool, shape (..., n), optional
@@ -168,8 +178,10 @@ def solve_ik(
     w = np.broadcast_to(w, q0.shape)
     options = (damping, max_iter, tol, max_step)
 
-    q, x, err, iterations = _descend(body, q0, target, link, offset, w, *options)
-    q, x, err, iterations = q.copy(), x.copy(), err.copy(), iterations.copy()
+    # Writable copies (0-d arrays, not scalars, for an unbatched solve).
+    q, x, err, iterations = (
+        np.array(a) for a in _descend(body, q0, target, link, offset, w, *options)
+    )
     rng = np.random.default_rng(seed)
     for _ in range(restarts):
         failed = err > tol

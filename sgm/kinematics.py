@@ -72,6 +72,12 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.stack((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0), axis=-1)
 
 
+def _matvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
+    # Three broadcast products beat einsum and matmul on stacks of 3x3 matrix-vector
+    # products, by 2x when one operand is broadcast (per-body data against a q batch).
+    return a[..., 0] * x[..., 0, None] + a[..., 1] * x[..., 1, None] + a[..., 2] * x[..., 2, None]
+
+
 def _skew(v: np.ndarray) -> np.ndarray:
     zero = np.zeros_like(v[..., 0])
     x, y, z = v[..., 0], v[..., 1], v[..., 2]
@@ -132,30 +138,24 @@ def forward_kinematics(body: Body, q: np.ndarray) -> Frames:
     # Rodrigues: exp(theta [a]x) = 1 + sin(theta) [a]x + (1 - cos(theta)) [a]x^2.
     k = _skew(body.axis)
     k2 = k @ k
-    local = (
-        np.eye(3)
-        + np.sin(q)[..., None, None] * k
-        + (1.0 - np.cos(q))[..., None, None] * k2
-    )
-    rotations: list[np.ndarray] = []
-    positions: list[np.ndarray] = []
+    local = np.eye(3) + np.sin(q)[..., None, None] * k + (1.0 - np.cos(q))[..., None, None] * k2
+    R = np.empty((*batch, body.n_dof, 3, 3))
+    p = np.empty((*batch, body.n_dof, 3))
     for i, parent in enumerate(body.parent):
-        origin = body.origin[..., i, :]
         if parent < 0:
-            rotations.append(local[..., i, :, :])
-            positions.append(origin)
+            R[..., i, :, :] = local[..., i, :, :]
+            p[..., i, :] = body.origin[..., i, :]
         else:
-            r_parent = rotations[parent]
-            rotations.append(r_parent @ local[..., i, :, :])
-            positions.append(positions[parent] + (r_parent @ origin[..., None])[..., 0])
-    R = np.stack([np.broadcast_to(r, (*batch, 3, 3)) for r in rotations], axis=-3)
-    p = np.stack([np.broadcast_to(x, (*batch, 3)) for x in positions], axis=-2)
+            np.matmul(R[..., parent, :, :], local[..., i, :, :], out=R[..., i, :, :])
+            p[..., i, :] = p[..., parent, :] + _matvec(
+                R[..., parent, :, :], body.origin[..., i, :]
+            )
     return Frames(R=R, p=p)
 
 
 def _world_axes(body: Body, frames: Frames) -> np.ndarray:
     # A joint's rotation leaves its own axis fixed, so R_i a_i = R_parent a_i.
-    return np.einsum("...nij,nj->...ni", frames.R, body.axis)
+    return _matvec(frames.R, body.axis)
 
 
 def _motion_subspace(body: Body, frames: Frames) -> np.ndarray:
@@ -177,7 +177,7 @@ def _crf(v: np.ndarray, f: np.ndarray) -> np.ndarray:
 
 
 def _world_point(frames: Frames, link: int, offset: np.ndarray) -> np.ndarray:
-    return frames.p[..., link, :] + (frames.R[..., link, :, :] @ offset[..., None])[..., 0]
+    return frames.p[..., link, :] + _matvec(frames.R[..., link, :, :], offset)
 
 
 def point_position(body: Body, q: np.ndarray, point: PointSpec) -> np.ndarray:
@@ -201,7 +201,7 @@ def point_position(body: Body, q: np.ndarray, point: PointSpec) -> np.ndarray:
 
 
 def _link_coms(body: Body, frames: Frames) -> np.ndarray:
-    return frames.p + (frames.R @ body.com[..., None])[..., 0]
+    return frames.p + _matvec(frames.R, body.com)
 
 
 def link_com_positions(body: Body, q: np.ndarray) -> np.ndarray:

@@ -10,6 +10,8 @@ from pathlib import Path
 
 import pytest
 
+from sass.schema import WORKBOOKS
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -32,8 +34,8 @@ def test_wheel_ships_data_and_validates(tmp_path):
     )
     wheel = next(dist.glob("*.whl"))
     names = zipfile.ZipFile(wheel).namelist()
-    for book in ("strength", "anthropometry", "fatigue", "agents"):
-        assert f"sass/_data/{book}.xlsx" in names
+    for book in WORKBOOKS:
+        assert f"sass/_data/{book}" in names
     assert not any("provenance" in n for n in names)
     venv = tmp_path / "venv"
     subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True)

@@ -1160,6 +1160,14 @@ def anthropometry_workbook() -> list[SheetData]:
             inertia,
         ),
         SheetData("rom", ["dof", "lower_deg", "upper_deg", "source", "note"], rom),
+        SheetData(
+            "reference_subjects",
+            ["sex", "stature_m", "mass_kg", "source", "note"],
+            [
+                ("M", 1.741, 73.0, "deleva1996", "reference subject of Table 4 lengths"),
+                ("F", 1.735, 61.9, "deleva1996", "reference subject of Table 4 lengths"),
+            ],
+        ),
         sources_sheet(sources),
     ]
 
@@ -1178,6 +1186,8 @@ README_ANTHRO = [
     "segment_inertia: de Leva 1996 Table 4: mass % of body mass, CoM % of segment length from the "
     "origin landmark, radii of gyration % of segment length (sagittal, transverse, longitudinal).",
     "rom: joint range of motion in the DOF conventions of strength.xlsx (0 = upright standing).",
+    "reference_subjects: the stature and mass of de Leva's reference subjects; a figure scales "
+    "de Leva segment lengths by stature / reference stature.",
 ]
 
 
@@ -1413,6 +1423,398 @@ README_AGENTS = [
 ]
 
 
+def figures_workbook() -> list[SheetData]:
+    """The shipped figures: topology, landmarks, masses and points, all as data."""
+    lm = []  # (figure, landmark, relative_to, measure, axis, scale, source, note)
+
+    def mark(fig, name, rel, measure, axis, scale, source="ansur2012", note=""):
+        lm.append((fig, name, rel, measure, axis, scale, source, note))
+
+    def body_landmarks(fig, arms):
+        mark(fig, "ankle", "floor", "lateral_malleolus_height", "z", 1, note="ankle joint")
+        mark(fig, "knee", "floor", "knee_height", "z", 1, note="lateral femoral epicondyle")
+        mark(
+            fig,
+            "hip",
+            "floor",
+            "trochanterion_height",
+            "z",
+            1,
+            MC,
+            "hip joint centre taken at trochanterion height (ANSUR II)",
+        )
+        mark(
+            fig,
+            "omph",
+            "hip",
+            "deleva:lower_trunk",
+            "z",
+            1,
+            "deleva1996",
+            "lumbar joint at the omphalion, top of de Leva's lower trunk (modelling choice)",
+        )
+        mark(fig, "xyph", "omph", "deleva:mid_trunk", "z", 1, "deleva1996")
+        mark(fig, "supr", "xyph", "deleva:upper_trunk", "z", 1, "deleva1996")
+        mark(fig, "vertex", "floor", "stature", "z", 1, "ansur2012")
+        mark(fig, "cerv", "vertex", "deleva:head_cerv", "z", -1, "deleva1996")
+        mark(
+            fig,
+            "seat",
+            "vertex",
+            "sitting_height",
+            "z",
+            -1,
+            MC,
+            "ischial seat contact: sitting height below the vertex (ANSUR II)",
+        )
+        mark(
+            fig,
+            "heel",
+            "floor",
+            "ansur_foot_length",
+            "x",
+            -0.25,
+            MC,
+            "ankle above the foot at 25 % of foot length from the heel (no source read)",
+        )
+        mark(fig, "toe", "floor", "ansur_foot_length", "x", 0.75, MC, "heel + foot length")
+        mark(
+            fig,
+            "shoulder_h",
+            "floor",
+            "acromial_height",
+            "z",
+            1,
+            MC,
+            "shoulder joint taken at acromial height",
+        )
+        for side, sgn in (("r", -0.5), ("l", 0.5)):
+            mark(fig, f"shoulder_{side}", "shoulder_h", "biacromial_breadth", "y", sgn)
+            mark(fig, f"elbow_{side}", f"shoulder_{side}", "acromion_radiale", "z", -1)
+            mark(fig, f"wrist_{side}", f"elbow_{side}", "radiale_stylion", "z", -1)
+            mark(
+                fig,
+                f"grip_{side}",
+                f"wrist_{side}",
+                "deleva:hand",
+                "z",
+                -1,
+                "deleva1996",
+                "grip at the 3rd metacarpale (de Leva hand WJC-MET3)",
+            )
+
+    links = []  # (figure, joint, parent, strength_dof, side, limbs, ax, ay, az, at, src, note)
+    masses = []  # (figure, joint, segment, count, origin, end, source, note)
+    points = []  # (figure, point, joint, landmark, source, note)
+
+    def legs_trunk(fig):
+        links.extend(
+            [
+                (
+                    fig,
+                    "ankle",
+                    "base",
+                    "ankle",
+                    "none",
+                    2,
+                    0,
+                    1,
+                    0,
+                    "ankle",
+                    "anderson2007",
+                    "both legs as one sagittal leg: strength x2; + = dorsiflexion",
+                ),
+                (
+                    fig,
+                    "knee",
+                    "ankle",
+                    "knee",
+                    "none",
+                    2,
+                    0,
+                    -1,
+                    0,
+                    "knee",
+                    "anderson2007",
+                    "+ = flexion: the thigh tilts back on the shank",
+                ),
+                (
+                    fig,
+                    "hip",
+                    "knee",
+                    "hip",
+                    "none",
+                    2,
+                    0,
+                    1,
+                    0,
+                    "hip",
+                    "anderson2007",
+                    "+ = flexion: the pelvis tilts forward on the thigh",
+                ),
+                (
+                    fig,
+                    "lumbar",
+                    "hip",
+                    "lumbar",
+                    "none",
+                    1,
+                    0,
+                    1,
+                    0,
+                    "omph",
+                    "gymnast_rbdl",
+                    "+ = flexion",
+                ),
+            ]
+        )
+        masses.extend(
+            [
+                (fig, "base", "foot", 2, "heel", "toe", "deleva1996", "both feet"),
+                (fig, "ankle", "shank", 2, "knee", "ankle", "deleva1996", "both shanks"),
+                (fig, "knee", "thigh", 2, "hip", "knee", "deleva1996", "both thighs"),
+                (fig, "hip", "lower_trunk", 1, "omph", "hip", "deleva1996", ""),
+                (fig, "lumbar", "mid_trunk", 1, "xyph", "omph", "deleva1996", ""),
+                (fig, "lumbar", "upper_trunk", 1, "supr", "xyph", "deleva1996", ""),
+                (fig, "lumbar", "head_cerv", 1, "vertex", "cerv", "deleva1996", "head and neck"),
+            ]
+        )
+        points.extend(
+            [
+                (fig, "head", "lumbar", "vertex", "ansur2012", ""),
+                (fig, "upper_trunk", "lumbar", "supr", "deleva1996", "suprasternale"),
+            ]
+        )
+
+    def arm(fig, suffix, side, parent="lumbar"):
+        j = (lambda n: f"{n}_{suffix}") if suffix else (lambda n: n)
+        s = side[0]
+        links.extend(
+            [
+                (
+                    fig,
+                    j("shoulder"),
+                    parent,
+                    "shoulder",
+                    side,
+                    1,
+                    0,
+                    -1,
+                    0,
+                    f"shoulder_{s}",
+                    "gymnast_rbdl",
+                    "+ = flexion: the arm swings forward",
+                ),
+                (
+                    fig,
+                    j("elbow"),
+                    j("shoulder"),
+                    "elbow",
+                    side,
+                    1,
+                    0,
+                    -1,
+                    0,
+                    f"elbow_{s}",
+                    "gymnast_rbdl",
+                    "+ = flexion",
+                ),
+                (
+                    fig,
+                    j("wrist"),
+                    j("elbow"),
+                    "wrist",
+                    side,
+                    1,
+                    0,
+                    -1,
+                    0,
+                    f"wrist_{s}",
+                    MC,
+                    "+ = flexion with a supinated grip: the hand curls forward like the forearm",
+                ),
+            ]
+        )
+        masses.extend(
+            [
+                (
+                    fig,
+                    j("shoulder"),
+                    "upper_arm",
+                    1,
+                    f"shoulder_{s}",
+                    f"elbow_{s}",
+                    "deleva1996",
+                    "",
+                ),
+                (fig, j("elbow"), "forearm", 1, f"elbow_{s}", f"wrist_{s}", "deleva1996", ""),
+                (fig, j("wrist"), "hand", 1, f"wrist_{s}", f"grip_{s}", "deleva1996", ""),
+            ]
+        )
+        points.append((fig, j("grip"), j("wrist"), f"grip_{s}", "deleva1996", "the grip"))
+
+    def idle_arm(fig, s, note):
+        masses.extend(
+            [
+                (fig, "lumbar", "upper_arm", 1, f"shoulder_{s}", f"elbow_{s}", MC, note),
+                (fig, "lumbar", "forearm", 1, f"elbow_{s}", f"wrist_{s}", MC, note),
+                (fig, "lumbar", "hand", 1, f"wrist_{s}", f"grip_{s}", MC, note),
+            ]
+        )
+
+    for fig in ("sagittal", "sagittal-two-hands", "seated"):
+        body_landmarks(fig, fig != "seated")
+        legs_trunk(fig)
+    arm("sagittal", "", "right")
+    idle_arm("sagittal", "l", "the free left arm hangs at the side, carried by the trunk")
+    arm("sagittal-two-hands", "r", "right")
+    arm("sagittal-two-hands", "l", "left")
+    for s in ("r", "l"):
+        idle_arm("seated", s, "arms hang at the sides, carried by the trunk")
+    points.append(("seated", "seat", "hip", "seat", MC, "ischial contact on the seat"))
+    figures = [
+        (
+            "sagittal",
+            "standing, foot fixed; one (right) arm lifts; the hand point is the grip",
+            "grip",
+            None,
+            "lee1990",
+            "the lifting figures A1-A8",
+        ),
+        (
+            "sagittal-two-hands",
+            "standing; both arms move together and share the load; the worse side's ratio counts",
+            "grip_r grip_l",
+            None,
+            "lee1990",
+            "two-handed lifts",
+        ),
+        (
+            "seated",
+            "rising from a chair: pelvis on a seat until lift-off; the end effector is "
+            "the upper trunk",
+            "upper_trunk",
+            "seat",
+            "lee1990",
+            "Figures A9-A11",
+        ),
+    ]
+    sources = [
+        (
+            "ansur2012",
+            "Gordon CC et al. (author names unverified)",
+            2014,
+            "2012 Anthropometric Survey of U.S. Army Personnel",
+            "NATICK/TR-15/007",
+            "ratios to stature",
+            "",
+        ),
+        (
+            "deleva1996",
+            "de Leva P",
+            1996,
+            "Adjustments to Zatsiorsky-Seluyanov's segment inertia parameters",
+            "J Biomech 29(9):1223-1230",
+            "Table 4",
+            "",
+        ),
+        (
+            "anderson2007",
+            "Anderson DE, Madigan ML, Nussbaum MA",
+            2007,
+            "Maximum voluntary joint torque as a function of joint angle and angular velocity",
+            "J Biomech 40(14)",
+            "angle conventions",
+            "",
+        ),
+        (
+            "gymnast_rbdl",
+            "Millard M (RBDL)",
+            2016,
+            "Gymnast whole-body torque set",
+            "RBDL muscle addon",
+            "angle conventions",
+            "",
+        ),
+        (
+            "lee1990",
+            "Lee P, Wei S, Zhao J, Badler NI",
+            1990,
+            "Strength Guided Motion",
+            "MS-CIS-90-04",
+            "Figures A1-A11",
+            "shared/seed",
+        ),
+        (MC, "this project", 2026, "Modelling choice: see the row's note", "-", "-", ""),
+    ]
+    return [
+        SheetData(
+            "figures", ["figure", "description", "end_effector", "seat", "source", "note"], figures
+        ),
+        SheetData(
+            "landmarks",
+            [
+                "figure",
+                "landmark",
+                "relative_to",
+                "measure",
+                "axis",
+                "scale_ratio",
+                "source",
+                "note",
+            ],
+            lm,
+        ),
+        SheetData(
+            "links",
+            [
+                "figure",
+                "joint",
+                "parent",
+                "strength_dof",
+                "side",
+                "limbs_n",
+                "axis_x_ratio",
+                "axis_y_ratio",
+                "axis_z_ratio",
+                "at",
+                "source",
+                "note",
+            ],
+            links,
+        ),
+        SheetData(
+            "masses",
+            ["figure", "joint", "segment", "count_n", "origin", "end", "source", "note"],
+            masses,
+        ),
+        SheetData("points", ["figure", "point", "joint", "landmark", "source", "note"], points),
+        sources_sheet(sources),
+    ]
+
+
+README_FIGURES = [
+    "figures.xlsx: the body figures, as data",
+    "",
+    "Coordinates: origin on the floor below the ankle joint, x anterior, y left, z up [m]; "
+    "the listed posture is upright standing with the arms hanging, where every joint angle is 0.",
+    "landmarks: positions in that posture, one per row, each relative_to a landmark defined "
+    "above it (or 'floor') plus scale x measure along axis. measure is a segment_lengths measure "
+    "of anthropometry.xlsx (a fraction of stature), 'stature', or 'deleva:<segment>' (de Leva "
+    "length x stature / reference stature).",
+    "links: one revolute joint each, named for its DOF (the joint names of exported URDF/MJCF). "
+    "parent is a joint or 'base' (the foot, fixed to the floor); at is the joint's landmark; "
+    "axis is the rotation axis, positive by the right-hand rule, chosen so that a positive angle "
+    "is the strength DOF's positive_motion. limbs: how many limbs the link stands for (2 for "
+    "the legs of a sagittal figure: their strength is doubled). side: which arm, for handedness.",
+    "masses: de Leva segments carried by each link (count x the segment), placed between two "
+    "landmarks: origin is de Leva's first landmark, end the second.",
+    "points: named points on links (end effectors, seat contact).",
+    "figures: end_effector names the point(s) that carry the load (shared equally); seat names "
+    "the seat-contact point of a seated figure.",
+]
+
+
 def main(out: Path = HERE.parent) -> None:
     strength = strength_workbook()
     write_workbook(out / "strength.xlsx", strength, README_STRENGTH)
@@ -1420,7 +1822,8 @@ def main(out: Path = HERE.parent) -> None:
     write_workbook(out / "fatigue.xlsx", fatigue_workbook(), README_FATIGUE)
     groups = strength[1].rows
     write_workbook(out / "agents.xlsx", agents_workbook(groups), README_AGENTS)
-    print(f"wrote 4 workbooks to {out}")
+    write_workbook(out / "figures.xlsx", figures_workbook(), README_FIGURES)
+    print(f"wrote 5 workbooks to {out}")
 
 
 if __name__ == "__main__":

@@ -1,0 +1,144 @@
+"""Static assessment of a posture: required torques against strength, as 3DSSPP reports it.
+
+For each joint: the torque the actuators must produce to hold the posture (gravity of the
+segments and the load, ``g(q) − Jᵀ F``), the muscle group that must act (from the torque's
+sign), that group's τmax at this posture (own and neighbour angles, the agent's scaling,
+handedness and fatigue, times the number of limbs the joint stands for), the ratio, and the
+percent of the agent's sex capable of it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sass.agent import percent_capable
+
+from .dynamics import inverse_dynamics
+from .figure import Figure
+from .kinematics import balance, point_position
+
+UP = np.array([0.0, 0.0, 1.0])
+
+
+@dataclass(frozen=True)
+class PostureAssessment:
+    """Per-joint results (arrays (..., n)) and whole-body results for one posture.
+
+    Attributes
+    ----------
+    tau
+        Required joint torque [N·m], in each DOF's sign convention.
+    group
+        The resisting muscle group of each joint (for the first batch member).
+    tau_max
+        τmax of that group [N·m]. ratio = |tau| / tau_max [-].
+    percent_capable
+        Share of the agent's sex whose strength exceeds the requirement [%].
+    hand_position, com
+        End-effector (mean of the load points) and whole-body COM positions [m].
+    balanced, margin_m
+        Whether the COM projects inside the feet (or the seat carries weight), and the margin
+        of the COM inside the feet [m].
+    seat_force_N
+        Vertical force the seat carries [N] (0 when there is no seat or after lift-off).
+    """
+
+    figure: str
+    dofs: tuple[str, ...]
+    tau: np.ndarray
+    group: tuple[str, ...]
+    tau_max: np.ndarray
+    ratio: np.ndarray
+    percent_capable: np.ndarray
+    hand_position: np.ndarray
+    com: np.ndarray
+    balanced: np.ndarray
+    margin_m: np.ndarray
+    seat_force_N: np.ndarray
+
+
+def joint_strength(fig: Figure, q: np.ndarray, tau: np.ndarray):
+    """τmax, population mean and SD [N·m] of the group resisting ``tau`` at each joint.
+
+    Returns arrays (..., n) and the group names (..., n) chosen by the sign of ``tau``.
+    """
+    agent, db = fig.agent, fig.agent.db
+    q_side = {side: fig.strength_q(q, side) for side in ("right", "left")}
+    out_max, out_mean, out_sd, names = [], [], [], []
+    for i, j in enumerate(fig.joints):
+        side = j.side if j.side != "none" else "right"
+        pos = next(g for g in db.groups if g.dof == j.strength_dof and g.sign > 0)
+        neg = next(g for g in db.groups if g.dof == j.strength_dof and g.sign < 0)
+        sp = agent.strength(pos.dof, pos.direction, q_side[side], side=side, warn=False)
+        sn = agent.strength(neg.dof, neg.direction, q_side[side], side=side, warn=False)
+        use_pos = tau[..., i] >= 0
+        out_max.append(j.limbs * np.where(use_pos, sp.tau_max, sn.tau_max))
+        out_mean.append(j.limbs * np.where(use_pos, sp.mean, sn.mean))
+        out_sd.append(j.limbs * np.where(use_pos, sp.sd, sn.sd))
+        names.append(np.where(use_pos, pos.name, neg.name))
+    return (
+        np.stack(out_max, -1),
+        np.stack(out_mean, -1),
+        np.stack(out_sd, -1),
+        np.stack(names, -1),
+    )
+
+
+def required_torques(fig: Figure, q: np.ndarray, load_N=0.0, seat_force_N=0.0) -> np.ndarray:
+    """``g(q) − Σ Jᵀ F`` [N·m] for a weight ``load_N`` shared by the end effectors and an
+    upward seat force at the seat point."""
+    body = fig.body
+    q = np.asarray(q, dtype=float)
+    zero = np.zeros(np.broadcast_shapes(q.shape, (*body.batch_shape, body.n_dof)))
+    share = np.asarray(load_N, dtype=float) / len(fig.end_effectors)
+    f_ext = [(e, -share[..., None] * UP) for e in fig.end_effectors]
+    if fig.seat is not None:
+        f_ext.append((fig.seat, np.asarray(seat_force_N, dtype=float)[..., None] * UP))
+    return inverse_dynamics(body, q, zero, zero, f_ext=f_ext)
+
+
+def seat_force(fig: Figure, q: np.ndarray, load_N=0.0) -> np.ndarray:
+    """The upward seat force [N] that best relieves the joints, between 0 and body weight.
+
+    Feet and seat together make the seated figure statically indeterminate; we take the seat
+    force that minimises Σ(τᵢ/τmaxᵢ)² (a modelling choice: people share load to stay
+    comfortable). It is 0 after lift-off.
+    """
+    tau0 = required_torques(fig, q, load_N, 0.0)
+    a = tau0 - required_torques(fig, q, load_N, 1.0)  # τ(F) = τ0 − F·a
+    w = 1.0 / np.maximum(joint_strength(fig, q, tau0)[0], 1e-6) ** 2
+    f = np.sum(w * tau0 * a, -1) / np.maximum(np.sum(w * a * a, -1), 1e-12)
+    weight = 9.81 * (fig.body.mass.sum(-1) + fig.body.base_mass)
+    return np.clip(f, 0.0, weight)
+
+
+def assess_posture(fig: Figure, q, load_N: float | np.ndarray = 0.0) -> PostureAssessment:
+    """Required torques, strength, ratios, percent capable and balance at posture ``q`` [rad].
+
+    ``load_N`` is the weight [N] hanging from the end effector(s), shared equally.
+    """
+    q = np.asarray(q, dtype=float)
+    load = np.asarray(load_N, dtype=float)
+    seat = seat_force(fig, q, load) if fig.seat is not None else np.zeros(load.shape)
+    tau = required_torques(fig, q, load, seat)
+    tau_max, mean, sd, names = joint_strength(fig, q, tau)
+    with np.errstate(divide="ignore"):
+        ratio = np.where(tau_max > 0, np.abs(tau) / tau_max, np.inf)
+    hand = np.mean([point_position(fig.body, q, e) for e in fig.end_effectors], axis=0)
+    bal = balance(fig.body, q, (fig.support_x[..., 0], fig.support_x[..., 1]))
+    return PostureAssessment(
+        figure=fig.name,
+        dofs=fig.dofs,
+        tau=tau,
+        group=tuple(np.asarray(names).reshape(-1, len(fig.dofs))[0]),
+        tau_max=tau_max,
+        ratio=ratio,
+        percent_capable=percent_capable(tau, mean, sd),
+        hand_position=hand,
+        com=bal.com,
+        balanced=bal.balanced,
+        margin_m=bal.margin_m,
+        seat_force_N=seat,
+    )
