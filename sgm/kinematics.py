@@ -54,8 +54,8 @@ class Balance:
     com : ndarray, shape (..., 3)
         Whole-body centre of mass [m].
     margin_m : ndarray, shape (...)
-        Signed distance from the floor projection of the COM to the nearest edge of the
-        support region [m]; positive inside.
+        Smallest signed distance from the floor projection of the COM to the bounds of the
+        support interval(s) [m]; positive inside.
     balanced : ndarray of bool, shape (...)
         ``margin_m >= 0``.
     """
@@ -66,7 +66,7 @@ class Balance:
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    # np.cross pays for axis juggling on every call; this is ~3x faster on small batches.
+    # Cheaper than np.cross, which moves and broadcasts axes on every call.
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
     return np.stack((a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0), axis=-1)
@@ -104,11 +104,12 @@ def _resolve_point(body: Body, point: PointSpec) -> tuple[int, np.ndarray]:
             return body.points[point]
         except KeyError:
             raise KeyError(f"no point named {point!r}; points are {list(body.points)}") from None
-    link, offset = point
-    link = int(link)
+    link, offset = int(point[0]), np.asarray(point[1], dtype=float)
     if not 0 <= link < body.n_dof:
         raise IndexError(f"link {link} out of range for {body.n_dof} links")
-    return link, np.asarray(offset, dtype=float)
+    if offset.shape[-1:] != (3,):
+        raise ValueError(f"a point offset must have shape (..., 3), got {offset.shape}")
+    return link, offset
 
 
 def _link_and_offset(body: Body, link: int | str, offset) -> tuple[int, np.ndarray]:
@@ -211,12 +212,10 @@ def link_com_positions(body: Body, q: np.ndarray) -> np.ndarray:
 
 def center_of_mass(body: Body, q: np.ndarray) -> np.ndarray:
     """Whole-body centre of mass including the base link, shape (..., 3) [m]."""
-    coms = link_com_positions(body, q)
-    moment = np.einsum("...n,...ni->...i", body.mass, coms) + body.base_mass[..., None] * (
-        body.base_com
-    )
+    links = np.einsum("...n,...ni->...i", body.mass, link_com_positions(body, q))
+    base = body.base_mass[..., None] * body.base_com
     total = body.mass.sum(axis=-1) + body.base_mass
-    return moment / total[..., None]
+    return (links + base) / total[..., None]
 
 
 def _point_jacobian(
@@ -315,8 +314,8 @@ def jdot_qdot(
 def balance(
     body: Body,
     q: np.ndarray,
-    support_x: tuple[float, float],
-    support_y: tuple[float, float] | None = None,
+    support_x: tuple[float | np.ndarray, float | np.ndarray],
+    support_y: tuple[float | np.ndarray, float | np.ndarray] | None = None,
 ) -> Balance:
     """Whether the floor projection of the COM lies inside a base of support.
 
@@ -325,9 +324,9 @@ def balance(
     body : Body
     q : array_like, shape (..., n)
         Joint angles [rad].
-    support_x : (float, float)
-        Base-of-support interval along x, e.g. (heel, toe) [m].
-    support_y : (float, float), optional
+    support_x : (lower, upper), floats or arrays (...)
+        Base-of-support interval along x, e.g. (heel, toe) [m]; may differ per member.
+    support_y : (lower, upper), optional
         Interval along y [m]; unbounded when omitted (sagittal analysis).
 
     Returns

@@ -138,7 +138,7 @@ def assess_posture(fig: Figure, q, load_N: float | np.ndarray = 0.0) -> PostureA
         percent_capable=percent_capable(tau, mean, sd),
         hand_position=hand,
         com=bal.com,
-        balanced=bal.balanced,
+        balanced=bal.balanced | (seat > 0),
         margin_m=bal.margin_m,
         seat_force_N=seat,
     )

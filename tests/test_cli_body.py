@@ -1,0 +1,135 @@
+"""``sgm body torques`` and ``sgm export``."""
+
+from __future__ import annotations
+
+import json
+import xml.etree.ElementTree as ET
+
+import pytest
+from click.testing import CliRunner
+
+from cli.main import main
+
+
+def run(*args):
+    return CliRunner().invoke(main, list(args), catch_exceptions=False)
+
+
+def torques(agent, *extra):
+    r = run(
+        "body",
+        "torques",
+        "--agent",
+        agent,
+        "--posture",
+        "shoulder=90",
+        "--load",
+        "45N",
+        "--json",
+        *extra,
+    )
+    assert r.exit_code == 0, r.output
+    return json.loads(r.output)
+
+
+def test_shoulder_carries_the_largest_ratio_and_f05_is_less_capable():
+    m50, f05 = torques("M50"), torques("F05")
+    assert max(m50["ratio"], key=m50["ratio"].get) == "shoulder"
+    assert m50["muscle_group"]["shoulder"] == "shoulder_flexion"
+    assert f05["percent_capable"]["shoulder"] < m50["percent_capable"]["shoulder"]
+    assert set(m50) >= {
+        "figure",
+        "dofs",
+        "tau_Nm",
+        "muscle_group",
+        "tau_max_Nm",
+        "ratio",
+        "percent_capable",
+        "hand_position_m",
+        "com_m",
+        "balanced",
+        "agent",
+    }
+    assert m50["dofs"] == ["ankle", "knee", "hip", "lumbar", "shoulder", "elbow", "wrist"]
+    assert m50["balanced"] is True and m50["hand_position_m"][0] == pytest.approx(0.69, abs=1e-3)
+
+
+def test_table_output():
+    r = run("body", "torques", "--agent", "M50", "--posture", "shoulder=90", "--load", "45N")
+    assert r.exit_code == 0
+    line = next(x for x in r.output.splitlines() if x.startswith("shoulder"))
+    assert "shoulder_flexion" in line and "<- highest" in line
+    assert "hand position: x 0.690" in r.output and "balance: balanced" in r.output
+
+
+def test_load_in_kilograms_equals_newtons():
+    a = torques("M50", "--load", "4.5kg")
+    b = torques("M50", "--load", f"{4.5 * 9.81}N")
+    assert a["tau_Nm"] == b["tau_Nm"]
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--posture", "neck=10"], "unknown DOF of figure 'sagittal' 'neck'"),
+        (["--load", "-5N"], "a load must not be negative"),
+        (["--load", "heavy"], "'heavy' is not a load"),
+        (["--figure", "robot"], "unknown figure 'robot'"),
+        (["--posture", "knee=200", "--strict"], "knee=200 deg is outside the range of motion"),
+    ],
+)
+def test_bad_input_exits_2(args, message):
+    r = run("body", "torques", "--agent", "M50", *args)
+    assert r.exit_code == 2, r.output
+    assert message in r.output and "Traceback" not in r.output
+
+
+def test_out_of_range_angle_warns_without_strict():
+    r = CliRunner().invoke(main, ["body", "torques", "--agent", "M50", "--posture", "knee=200"])
+    assert r.exit_code == 0
+    assert "warning: knee=200 deg is outside the range of motion [0, 130] deg" in r.output
+
+
+def test_two_hands_and_seated():
+    two = torques("M50", "--figure", "sagittal-two-hands")
+    assert two["tau_Nm"]["shoulder_r"] == pytest.approx(two["tau_Nm"]["shoulder_l"])
+    seated = run(
+        "body",
+        "torques",
+        "--agent",
+        "F50",
+        "--figure",
+        "seated",
+        "--posture",
+        "knee=90,hip=90",
+        "--json",
+    )
+    out = json.loads(seated.output)
+    assert out["seat_force_N"] > 0 and out["balanced"] is True
+
+
+def test_export_urdf_loads_in_pinocchio(tmp_path):
+    pin = pytest.importorskip("pinocchio")
+    path = tmp_path / "m50.urdf"
+    r = run("export", "urdf", "--agent", "M50", "-o", str(path))
+    assert r.exit_code == 0
+    model = pin.buildModelFromUrdf(str(path))
+    assert [n for n in model.names if n != "universe"] == [
+        "ankle",
+        "knee",
+        "hip",
+        "lumbar",
+        "shoulder",
+        "elbow",
+        "wrist",
+    ]
+
+
+def test_export_mjcf(tmp_path):
+    path = tmp_path / "two.xml"
+    r = run("export", "mjcf", "--agent", "F05", "--figure", "sagittal-two-hands", "-o", str(path))
+    assert r.exit_code == 0
+    root = ET.parse(path).getroot()
+    assert root.tag == "mujoco"
+    names = [j.get("name") for j in root.iter("joint")]
+    assert names[:4] == ["ankle", "knee", "hip", "lumbar"] and "wrist_l" in names
