@@ -21,9 +21,11 @@ from dataclasses import dataclass, replace
 from statistics import NormalDist
 
 import numpy as np
+from scipy.special import ndtr
 
 from .database import COMBOS, Curve, Database, MuscleGroup, load_database
 from .errors import AgentSpecError, RangeWarning, UnknownNameError
+from .interp import pchip
 from .schema import AGE_GROUPS, HANDS, SEXES
 from .strength import G, curve_shape, grid_eval, passive_moment, velocity_factor
 
@@ -73,8 +75,6 @@ def percent_capable(required, mean, sd) -> np.ndarray:
     sd = np.asarray(sd, dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
         z = (req - mean) / sd
-    from scipy.special import ndtr
-
     pc = 100.0 * (1.0 - ndtr(z))
     return np.where(sd > 0, pc, np.where(req < mean, 100.0, 0.0))
 
@@ -137,11 +137,11 @@ class Agent:
         sd = np.where(
             self.sex == "F", self.db.body["F"]["stature_sd"], self.db.body["M"]["stature_sd"]
         )
-        return 100.0 * _ndtr((self.stature - m) / sd)
+        return 100.0 * ndtr((self.stature - m) / sd)
 
     @property
     def strength_percentile(self) -> np.ndarray:
-        return 100.0 * _ndtr(self.strength_z)
+        return 100.0 * ndtr(self.strength_z)
 
     # -- state ----------------------------------------------------------------------------
     def with_fatigue(self, residual) -> Agent:
@@ -253,8 +253,9 @@ class Agent:
             if res.velocity is not None and qdot is not None:
                 v = res.velocity
                 fv = np.where(mask, velocity_factor(omega, v.c4, v.c5, v.c6), fv)
-        posture = fv * self._neighbour_factor(g, angle, shape, clamped_out := [clamped])
-        clamped = clamped_out[0]
+        factor, nb_clamped = self._neighbour_factor(g, angle, shape)
+        posture = fv * factor
+        clamped = clamped | nb_clamped
         posture = posture * self._hand_factor(g, side, shape)
         if g.model == "curve":
             own_scale, pop_scale = mgh, mgh50
@@ -289,15 +290,13 @@ class Agent:
         angles = {d: q[..., dofs.index(d)] if d in dofs else 0.0 for d in ("ankle", "knee", "hip")}
         return np.broadcast_to(passive_moment(terms, angles), q.shape[:-1])
 
-    def _neighbour_factor(self, g: MuscleGroup, angle, shape, clamped) -> np.ndarray:
-        from .interp import pchip
-
-        f = np.ones(shape)
+    def _neighbour_factor(self, g: MuscleGroup, angle, shape) -> tuple[np.ndarray, np.ndarray]:
+        """Product of the group's neighbour-angle factors, and where a neighbour was clamped."""
+        f, clamped = np.ones(shape), np.zeros(shape, dtype=bool)
         for factor in self.db.neighbours.get(g.name, ()):
             v, c = pchip(factor.angle, factor.factor, angle(factor.neighbour))
-            f = f * v
-            clamped[0] = clamped[0] | c
-        return f
+            f, clamped = f * v, clamped | c
+        return f, clamped
 
     def _hand_factor(self, g: MuscleGroup, side: str, shape) -> np.ndarray:
         if side not in HANDS:
@@ -308,12 +307,6 @@ class Agent:
         right = self.db.handedness.get((g.name, "right"), (1.0, 1.0))[k]
         left = self.db.handedness.get((g.name, "left"), (1.0, 1.0))[k]
         return np.broadcast_to(np.where(self.hand == "left", left, right), shape)
-
-
-def _ndtr(z):
-    from scipy.special import ndtr
-
-    return ndtr(z)
 
 
 # -- building agents --------------------------------------------------------------------

@@ -341,7 +341,11 @@ class _Builder:
                 r["shape"], r["c1"], r["c1_sd"], r["c2"], r["c3"], r["c4"], r["c5"], r["c6"]
             )
         grids = self.grids()
-        sex_f = self.keyed(S, "sex_factors", lambda r: "female_to_male")
+        sex_f = {}
+        for table, i, r in self.rows(S, "sex_factors"):
+            key = self.group_of(table, i, r)
+            if key:
+                sex_f[key] = r["female_to_male"]
         age_f = {}
         for table, i, r in self.rows(S, "age_factors"):
             key = self.group_of(table, i, r)
@@ -532,14 +536,6 @@ class _Builder:
             figures=figures,
             counts=counts,
         )
-
-    def keyed(self, book, sheet, column):
-        out = {}
-        for table, i, r in self.rows(book, sheet):
-            key = self.group_of(table, i, r)
-            if key:
-                out[key] = r[column(r)]
-        return out
 
     def axis_problem(self, rows, values, column) -> bool:
         """Report an unsorted axis or a duplicate point; True if there was one."""
