@@ -45,7 +45,9 @@ def pinocchio_loops(body, q, qdot, qddot) -> dict[str, Callable[[], object]] | N
     pq[:, order], pv[:, order], pa[:, order] = q, qdot, qddot
     zero = np.zeros(model.nv)
     return {
-        "inverse_dynamics": lambda: [pin.rnea(model, data, *x) for x in zip(pq, pv, pa)],
+        "inverse_dynamics": lambda: [
+            pin.rnea(model, data, *x) for x in zip(pq, pv, pa, strict=True)
+        ],
         "gravity_torques": lambda: [pin.rnea(model, data, x, zero, zero) for x in pq],
         "mass_matrix": lambda: [pin.crba(model, data, x) for x in pq],
     }
@@ -64,7 +66,7 @@ def main() -> None:
     ours = {
         "inverse_dynamics": (
             lambda: inverse_dynamics(body, q, qdot, qddot),
-            lambda: [inverse_dynamics(body, *x) for x in zip(q, qdot, qddot)],
+            lambda: [inverse_dynamics(body, *x) for x in zip(q, qdot, qddot, strict=True)],
         ),
         "gravity_torques": (
             lambda: gravity_torques(body, q),
@@ -85,7 +87,8 @@ def main() -> None:
         )
         if theirs is not None:
             t_pin = best_time(theirs[name], args.repeat)
-            line += f"   pinocchio loop: {1e3 * t_pin:.1f} ms   ratio {t_pin / t_batch:.2f}x"
+            line += f"   pinocchio loop: {1e3 * t_pin:.1f} ms"
+            line += f"   batched/pinocchio {t_batch / t_pin:.1f}x"
         print(line)
 
 

@@ -24,8 +24,8 @@ _UNIT_TOL = 1e-9
 _SYM_TOL = 1e-9
 
 
-def _frozen(value, dtype=float) -> np.ndarray:
-    array = np.array(value, dtype=dtype)  # always a private copy
+def _frozen(value) -> np.ndarray:
+    array = np.array(value, dtype=float)  # always a private copy
     array.setflags(write=False)
     return array
 
@@ -68,6 +68,12 @@ class Body:
         Mass of the fixed base link (the foot) [kg], non-negative; only used for the COM.
     base_com : array_like, shape (..., 3), optional
         Base-link COM in world coordinates [m].
+
+    Attributes
+    ----------
+    support : ndarray of bool, shape (n, n)
+        ``support[i, j]`` is True when joint ``j`` lies on the path from the base to link
+        ``i`` (``i`` included); its transpose selects each joint's subtree.
     """
 
     names: tuple[str, ...]
@@ -83,7 +89,6 @@ class Body:
     base_mass: np.ndarray = 0.0
     base_com: np.ndarray = (0.0, 0.0, 0.0)
     support: np.ndarray = field(init=False, repr=False)
-    """(n, n) bool: ``support[i, j]`` is True when joint j lies on the path base -> link i."""
 
     def __post_init__(self) -> None:
         names = tuple(str(name) for name in self.names)
@@ -124,6 +129,9 @@ class Body:
             base_mass.shape,
             _check_trailing("base_com", base_com, (3,)),
         ]
+        for name, array in [("origin", origin), ("com", com), ("base_com", base_com)]:
+            if not np.all(np.isfinite(array)):
+                raise ValueError(f"{name} must be finite")
         if not np.all(mass > 0):
             raise ValueError("link masses must be positive")
         if not np.all(base_mass >= 0):
@@ -149,6 +157,8 @@ class Body:
                 raise ValueError(f"point {pname!r} refers to link {link} of {n}")
             offset = _frozen(offset)
             shapes.append(_check_trailing(f"points[{pname!r}] offset", offset, (3,)))
+            if not np.all(np.isfinite(offset)):
+                raise ValueError(f"points[{pname!r}] offset must be finite")
             points[str(pname)] = (link, offset)
 
         try:

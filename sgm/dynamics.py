@@ -15,6 +15,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from sgm.body import Body
 from sgm.kinematics import (
@@ -47,14 +48,14 @@ GRAVITY = (0.0, 0.0, -9.81)
 # An external load acting on the body: (point name, force[, moment]) or
 # (link, offset, force[, moment]); force [N] and moment [N m] are world-frame (..., 3) arrays.
 ExternalForce = (
-    tuple[str, np.ndarray]
-    | tuple[str, np.ndarray, np.ndarray]
-    | tuple[int, np.ndarray, np.ndarray]
-    | tuple[int, np.ndarray, np.ndarray, np.ndarray]
+    tuple[str, ArrayLike]
+    | tuple[str, ArrayLike, ArrayLike]
+    | tuple[int, ArrayLike, ArrayLike]
+    | tuple[int, ArrayLike, ArrayLike, ArrayLike]
 )
 
 
-def _apply_inertia(body: Body, frames: Frames, coms: np.ndarray, motion: np.ndarray):
+def _apply_inertia(body: Body, frames: Frames, coms: np.ndarray, motion: np.ndarray) -> np.ndarray:
     """Link spatial inertias (world frame, about the origin) times motions (..., n, 6).
 
     With COM c: force ``m (v + w x c)``, moment ``c x force + I_c w`` (Featherstone 2008,
@@ -91,10 +92,10 @@ def _external_wrenches(
 
 def inverse_dynamics(
     body: Body,
-    q: np.ndarray,
-    qdot: np.ndarray,
-    qddot: np.ndarray,
-    gravity: Sequence[float] = GRAVITY,
+    q: ArrayLike,
+    qdot: ArrayLike,
+    qddot: ArrayLike,
+    gravity: ArrayLike = GRAVITY,
     f_ext: Sequence[ExternalForce] | None = None,
 ) -> np.ndarray:
     """Joint torques producing ``qddot`` (recursive Newton-Euler algorithm).
@@ -138,7 +139,7 @@ def inverse_dynamics(
     return np.einsum("...na,...na->...n", s, subtree)
 
 
-def mass_matrix(body: Body, q: np.ndarray) -> np.ndarray:
+def mass_matrix(body: Body, q: ArrayLike) -> np.ndarray:
     """Joint-space inertia matrix (composite-rigid-body algorithm).
 
     Parameters
@@ -158,20 +159,21 @@ def mass_matrix(body: Body, q: np.ndarray) -> np.ndarray:
     # Spatial inertia about the origin as mass m, first moment h = m c and rotational
     # inertia J = I_c + m (|c|^2 1 - c c^T); all three add up over a subtree.
     coms = _link_coms(body, frames)
-    mass = body.mass
-    moment = mass[..., None] * coms
-    shift = np.einsum("...i,...i->...", coms, coms)[..., None, None] * np.eye(3)
+    mass = body.mass[..., None]
+    parallel_axis = np.sum(coms**2, axis=-1)[..., None, None] * np.eye(3)
+    parallel_axis = parallel_axis - coms[..., :, None] * coms[..., None, :]
     rotational = frames.R @ body.inertia @ np.swapaxes(frames.R, -1, -2)
-    rotational = rotational + mass[..., None, None] * (
-        shift - coms[..., :, None] * coms[..., None, :]
-    )
-    mass, moment = support.T @ mass[..., None], support.T @ moment
-    flat = rotational.reshape(*rotational.shape[:-2], 9)  # matmul sums ~5x faster than einsum
-    rotational = (support.T @ flat).reshape(rotational.shape)
+    rotational = rotational + mass[..., None] * parallel_axis
+    # support.T @ x sums x over each link's subtree (flattened: matmul beats einsum ~5x).
+    mass_c = support.T @ mass
+    first_c = support.T @ (mass * coms)
+    flat = rotational.reshape(*rotational.shape[:-2], 9)
+    rotational_c = (support.T @ flat).reshape(rotational.shape)
     # Composite-inertia force for a unit rate of each joint, f_i = I^c_i S_i.
     v, w = s[..., :3], s[..., 3:]
     f = np.concatenate(
-        (mass * v - _cross(moment, w), _cross(moment, v) + _matvec(rotational, w)), axis=-1
+        (mass_c * v - _cross(first_c, w), _cross(first_c, v) + _matvec(rotational_c, w)),
+        axis=-1,
     )
     # M_ij = S_j . f_i for j on the support of i; the rest follows from symmetry.
     lower = (f @ np.swapaxes(s, -1, -2)) * support
@@ -179,14 +181,14 @@ def mass_matrix(body: Body, q: np.ndarray) -> np.ndarray:
 
 
 def bias_forces(
-    body: Body, q: np.ndarray, qdot: np.ndarray, gravity: Sequence[float] = GRAVITY
+    body: Body, q: ArrayLike, qdot: ArrayLike, gravity: ArrayLike = GRAVITY
 ) -> np.ndarray:
     """Coriolis, centrifugal and gravity torques ``C(q, qdot) qdot + g(q)``, (..., n) [N m]."""
     qdot = _joint_array(body, qdot, "qdot")
     return inverse_dynamics(body, q, qdot, np.zeros_like(qdot), gravity)
 
 
-def gravity_torques(body: Body, q: np.ndarray, gravity: Sequence[float] = GRAVITY) -> np.ndarray:
+def gravity_torques(body: Body, q: ArrayLike, gravity: ArrayLike = GRAVITY) -> np.ndarray:
     """Torques ``g(q)`` the joints must produce to hold the posture still, (..., n) [N m]."""
     q = _joint_array(body, q, "q")
     zero = np.zeros_like(q)
@@ -195,10 +197,10 @@ def gravity_torques(body: Body, q: np.ndarray, gravity: Sequence[float] = GRAVIT
 
 def static_torques(
     body: Body,
-    q: np.ndarray,
-    force: np.ndarray,
+    q: ArrayLike,
+    force: ArrayLike,
     point: PointSpec,
-    gravity: Sequence[float] = GRAVITY,
+    gravity: ArrayLike = GRAVITY,
     include_gravity: bool = True,
 ) -> np.ndarray:
     """Torques required to hold a posture against gravity and a load at a point.

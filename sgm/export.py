@@ -10,9 +10,10 @@ Floats are written with ``repr`` so they round-trip exactly.
 from __future__ import annotations
 
 import xml.etree.ElementTree as ET
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from sgm.body import Body
 from sgm.dynamics import GRAVITY
@@ -32,11 +33,11 @@ _URDF_INERTIA = {
 }
 
 
-def _fmt(values: Iterable[float] | float) -> str:
+def _fmt(values: ArrayLike) -> str:
     return " ".join(repr(float(v)) for v in np.atleast_1d(values))
 
 
-def _single(body: Body, index) -> Body:
+def _single(body: Body, index: int | tuple[int, ...] | None) -> Body:
     if index is not None:
         return body.member(index)
     if body.batch_shape != ():
@@ -61,7 +62,9 @@ def _to_string(root: ET.Element) -> str:
     return ET.tostring(root, encoding="unicode") + "\n"
 
 
-def to_urdf(body: Body, name: str = "sgm_figure", index=None) -> str:
+def to_urdf(
+    body: Body, name: str = "sgm_figure", index: int | tuple[int, ...] | None = None
+) -> str:
     """URDF of one body, with a fixed base attached to a ``world`` link.
 
     Parameters
@@ -131,8 +134,8 @@ def to_urdf(body: Body, name: str = "sgm_figure", index=None) -> str:
 def to_mjcf(
     body: Body,
     name: str = "sgm_figure",
-    index=None,
-    gravity: Sequence[float] = GRAVITY,
+    index: int | tuple[int, ...] | None = None,
+    gravity: ArrayLike = GRAVITY,
 ) -> str:
     """MuJoCo MJCF of one body: nested ``<body>`` elements with hinge joints.
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from sgm.body import Body
 from sgm.errors import UnreachableTargetError
@@ -99,14 +100,14 @@ def _descend(body, q, target, link, offset, w, damping, max_iter, tol, max_step)
 
 def solve_ik(
     body: Body,
-    q0: np.ndarray,
-    target: np.ndarray,
+    q0: ArrayLike,
+    target: ArrayLike,
     point: PointSpec,
-    weights: np.ndarray | None = None,
+    weights: ArrayLike | None = None,
     damping: float = 0.05,
     max_iter: int = 200,
     tol: float = 1e-4,
-    active: np.ndarray | None = None,
+    active: ArrayLike | None = None,
     max_step: float = 0.2,
     restarts: int = 8,
     seed: int = 0,
@@ -127,7 +128,7 @@ def solve_ik(
     ----------
     body : Body
     q0 : array_like, shape (..., n)
-        Initial joint angles [rad].
+        Initial joint angles [rad], clipped to the limits first.
     target : array_like, shape (..., 3)
         Target world position of the point [m]; one per batch member.
     point : str or (int, array_like (..., 3))
@@ -161,6 +162,8 @@ def solve_ik(
     UnreachableTargetError
         With ``strict=True``, for the members whose best error exceeds ``tol``.
     """
+    if damping <= 0:
+        raise ValueError("damping must be positive (the positional Jacobian is often rank 2)")
     link, offset = _resolve_point(body, point)
     q0 = _joint_array(body, q0, "q0")
     target = np.asarray(target, dtype=float)

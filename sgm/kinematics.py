@@ -10,6 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from sgm.body import Body
 
@@ -26,7 +27,7 @@ __all__ = [
 ]
 
 # A point on the body: a name from ``body.points`` or ``(link, offset (..., 3) [m])``.
-PointSpec = str | tuple[int, np.ndarray]
+PointSpec = str | tuple[int, ArrayLike]
 
 
 @dataclass(frozen=True, eq=False)
@@ -120,7 +121,7 @@ def _link_and_offset(body: Body, link: int | str, offset) -> tuple[int, np.ndarr
     return _resolve_point(body, (link, np.zeros(3) if offset is None else offset))
 
 
-def forward_kinematics(body: Body, q: np.ndarray) -> Frames:
+def forward_kinematics(body: Body, q: ArrayLike) -> Frames:
     """World poses of every link frame.
 
     Parameters
@@ -181,7 +182,7 @@ def _world_point(frames: Frames, link: int, offset: np.ndarray) -> np.ndarray:
     return frames.p[..., link, :] + _matvec(frames.R[..., link, :, :], offset)
 
 
-def point_position(body: Body, q: np.ndarray, point: PointSpec) -> np.ndarray:
+def point_position(body: Body, q: ArrayLike, point: PointSpec) -> np.ndarray:
     """World position of a body point.
 
     Parameters
@@ -205,12 +206,12 @@ def _link_coms(body: Body, frames: Frames) -> np.ndarray:
     return frames.p + _matvec(frames.R, body.com)
 
 
-def link_com_positions(body: Body, q: np.ndarray) -> np.ndarray:
+def link_com_positions(body: Body, q: ArrayLike) -> np.ndarray:
     """World positions of the link centres of mass, shape (..., n, 3) [m]."""
     return _link_coms(body, forward_kinematics(body, q))
 
 
-def center_of_mass(body: Body, q: np.ndarray) -> np.ndarray:
+def center_of_mass(body: Body, q: ArrayLike) -> np.ndarray:
     """Whole-body centre of mass including the base link, shape (..., 3) [m]."""
     links = np.einsum("...n,...ni->...i", body.mass, link_com_positions(body, q))
     base = body.base_mass[..., None] * body.base_com
@@ -232,9 +233,9 @@ def _point_jacobian(
 
 def jacobian(
     body: Body,
-    q: np.ndarray,
+    q: ArrayLike,
     link: int | str,
-    offset: np.ndarray | None = None,
+    offset: ArrayLike | None = None,
     kind: str = "linear",
 ) -> np.ndarray:
     """Geometric Jacobian of a body point in the world frame.
@@ -268,10 +269,10 @@ def jacobian(
 
 def jdot_qdot(
     body: Body,
-    q: np.ndarray,
-    qdot: np.ndarray,
+    q: ArrayLike,
+    qdot: ArrayLike,
     link: int | str,
-    offset: np.ndarray | None = None,
+    offset: ArrayLike | None = None,
     kind: str = "linear",
 ) -> np.ndarray:
     """Velocity-product acceleration ``dJ/dt qdot`` of a body point (its acceleration at qddot=0).
@@ -313,9 +314,9 @@ def jdot_qdot(
 
 def balance(
     body: Body,
-    q: np.ndarray,
-    support_x: tuple[float | np.ndarray, float | np.ndarray],
-    support_y: tuple[float | np.ndarray, float | np.ndarray] | None = None,
+    q: ArrayLike,
+    support_x: tuple[ArrayLike, ArrayLike],
+    support_y: tuple[ArrayLike, ArrayLike] | None = None,
 ) -> Balance:
     """Whether the floor projection of the COM lies inside a base of support.
 

@@ -126,10 +126,12 @@ def test_iterations_are_bounded():
     assert not result.converged.any()
 
 
-def test_negative_weights_are_rejected():
+def test_bad_options_are_rejected():
     body = planar_two_link()
     with pytest.raises(ValueError, match="non-negative"):
         solve_ik(body, np.zeros(2), [0.3, 0, 1.4], "hand", weights=[1.0, -1.0])
+    with pytest.raises(ValueError, match="damping"):
+        solve_ik(body, np.zeros(2), [0.3, 0, 1.4], "hand", damping=0.0)
 
 
 def test_errors_are_picklable_and_typed():

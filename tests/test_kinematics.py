@@ -42,6 +42,7 @@ from tests._chains import (
         ({"origin": np.zeros((2, 2))}, r"origin must have shape \(\.\.\., 2, 3\)"),
         ({"points": {"hand": (2, np.zeros(3))}}, "refers to link 2"),
         ({"base_mass": -1.0}, "non-negative"),
+        ({"origin": [[np.nan, 0.0, 1.4], [0.35, 0.0, 0.0]]}, "origin must be finite"),
     ],
 )
 def test_body_validation(change, message):
@@ -58,6 +59,8 @@ def test_body_arrays_are_read_only_copies():
         body.mass[0] = 3.0
     with pytest.raises(TypeError):
         body.points["new"] = (0, np.zeros(3))
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        body.mass = np.ones(2)
 
 
 def test_body_shape_queries_and_members():
