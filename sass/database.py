@@ -357,11 +357,7 @@ class _Builder:
             for sex, age in COMBOS:
                 res = self.resolve(g, sex, age, curves.get(g.name, {}), grids, sex_f, age_f)
                 if isinstance(res, str):
-                    row = next(
-                        k
-                        for k, r in enumerate(mg.rows)
-                        if r["dof"] == g.dof and r["direction"] == g.direction
-                    )
+                    row = self.group_row(g)
                     self.bad(mg, row, "model", res)
                     break
                 resolved[(g.name, sex, age)] = res
@@ -394,11 +390,7 @@ class _Builder:
             } - {None}
             for f in neighbours.get(g.name, ()):
                 if f.neighbour in grid_nb:
-                    row = next(
-                        k
-                        for k, r in enumerate(mg.rows)
-                        if r["dof"] == g.dof and r["direction"] == g.direction
-                    )
+                    row = self.group_row(g)
                     self.bad(
                         mg,
                         row,
@@ -473,11 +465,7 @@ class _Builder:
                     g.fatigue_region,
                     "any",
                 ) not in fatigue:
-                    row = next(
-                        k
-                        for k, r in enumerate(mg.rows)
-                        if r["dof"] == g.dof and r["direction"] == g.direction
-                    )
+                    row = self.group_row(g)
                     self.bad(
                         mg,
                         row,
@@ -535,6 +523,14 @@ class _Builder:
             reference_stature=ref,
             figures=figures,
             counts=counts,
+        )
+
+    def group_row(self, g: MuscleGroup) -> int:
+        """Index of the muscle_groups row that defines ``g``."""
+        return next(
+            k
+            for k, r in enumerate(self.t["strength.xlsx"]["muscle_groups"].rows)
+            if r["dof"] == g.dof and r["direction"] == g.direction
         )
 
     def axis_problem(self, rows, values, column) -> bool:
