@@ -51,7 +51,8 @@ def write_workbook(path: str | Path, sheets: Sequence[SheetData], readme: Sequen
     ws.title = "README"
     for line in readme:
         ws.append([line])
-    ws.column_dimensions["A"].width = 120
+        ws.cell(row=ws.max_row, column=1).alignment = Alignment(wrap_text=True, vertical="top")
+    ws.column_dimensions["A"].width = 110
     ws["A1"].font = Font(bold=True, size=14)
     for sheet in sheets:
         ws = wb.create_sheet(sheet.name)

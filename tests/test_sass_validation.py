@@ -250,3 +250,33 @@ def test_two_dimensional_grid_from_a_workbook(data_copy):
         assert (float(s.tau_max), float(s.sd)) == (pytest.approx(tau), pytest.approx(0.2 * tau))
     between = a.tau_max("elbow", "flexion", np.radians([0, 0, 0, 0, 20, 30, 0]))
     assert 50.0 - 45 / 3 < between < 50.0 + 60 / 2
+
+
+def test_libreoffice_round_trip(data_copy, tmp_path):
+    """A workbook opened and saved by LibreOffice still validates (skipped without soffice)."""
+    import shutil
+    import subprocess
+
+    soffice = shutil.which("soffice")
+    if soffice is None:
+        pytest.skip("LibreOffice (soffice) is not installed")
+    out = tmp_path / "saved"
+    out.mkdir()
+    for p in data_copy.iterdir():
+        subprocess.run(
+            [
+                soffice,
+                "--headless",
+                "--calc",
+                "--convert-to",
+                "xlsx:Calc MS Excel 2007 XML",
+                "--outdir",
+                str(out),
+                str(p),
+            ],
+            check=True,
+            capture_output=True,
+            timeout=180,
+        )
+    db = load_database(out)
+    assert db.counts == load_database(data_copy).counts
