@@ -5,6 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from _chains import (
+    pendulum,
+    planar_two_link,
+    random_parent,
+    random_q,
+    random_sagittal_chain,
+    random_tree,
+)
 from sgm.dynamics import (
     GRAVITY,
     bias_forces,
@@ -15,14 +23,6 @@ from sgm.dynamics import (
 )
 from sgm.export import to_urdf
 from sgm.kinematics import center_of_mass, forward_kinematics, jacobian, jdot_qdot
-from tests._chains import (
-    pendulum,
-    planar_two_link,
-    random_parent,
-    random_q,
-    random_sagittal_chain,
-    random_tree,
-)
 
 G = 9.81
 

@@ -8,8 +8,8 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pytest
 
+from _chains import random_sagittal_chain, random_tree
 from sgm.export import to_mjcf, to_urdf
-from tests._chains import random_sagittal_chain, random_tree
 
 URDF_INERTIA = {
     "ixx": (0, 0),

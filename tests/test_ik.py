@@ -7,10 +7,10 @@ import pickle
 import numpy as np
 import pytest
 
+from _chains import planar_two_link, random_q, random_sagittal_chain, random_tree
 from sgm.errors import InfeasibleTaskError, SgmError, UnreachableTargetError
 from sgm.ik import solve_ik
 from sgm.kinematics import point_position
-from tests._chains import planar_two_link, random_q, random_sagittal_chain, random_tree
 
 N_TARGETS = 200
 

@@ -7,6 +7,12 @@ import dataclasses
 import numpy as np
 import pytest
 
+from _chains import (
+    planar_two_link,
+    random_q,
+    random_sagittal_chain,
+    random_tree,
+)
 from sgm.kinematics import (
     balance,
     center_of_mass,
@@ -15,12 +21,6 @@ from sgm.kinematics import (
     jdot_qdot,
     link_com_positions,
     point_position,
-)
-from tests._chains import (
-    planar_two_link,
-    random_q,
-    random_sagittal_chain,
-    random_tree,
 )
 
 # ---------------------------------------------------------------- Body
