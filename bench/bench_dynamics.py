@@ -2,7 +2,7 @@
 
 Run from the repository root::
 
-    PYTHONPATH=. python bench/bench_dynamics.py [--n 1000] [--repeat 5]
+    python bench/bench_dynamics.py [--n 1000] [--repeat 5]
 
 For each function: one batched call over N configurations, a Python loop over the same N
 single calls, and (if importable) a loop over pinocchio's C++ implementation. Times are the
@@ -12,14 +12,18 @@ best of ``--repeat`` runs.
 from __future__ import annotations
 
 import argparse
+import sys
 import time
 from collections.abc import Callable
+from pathlib import Path
 
 import numpy as np
 
 from sgm.dynamics import gravity_torques, inverse_dynamics, mass_matrix
 from sgm.export import to_urdf
-from tests._chains import random_q, random_tree
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))  # the body builders
+from _chains import random_q, random_tree
 
 
 def best_time(run: Callable[[], object], repeat: int) -> float:
