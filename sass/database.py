@@ -58,6 +58,7 @@ class Curve:
     c4: float
     c5: float
     c6: float
+    sd: tuple[float | None, ...] = (None,) * 5  # published SDs of c2..c6, where known
 
 
 @dataclass(frozen=True)
@@ -338,7 +339,8 @@ class _Builder:
                     f"a second curve row for {key}, {combo[0]}, {combo[1]}; expected one",
                 )
             curves[key][combo] = Curve(
-                r["shape"], r["c1"], r["c1_sd"], r["c2"], r["c3"], r["c4"], r["c5"], r["c6"]
+                r["shape"], r["c1"], r["c1_sd"], r["c2"], r["c3"], r["c4"], r["c5"], r["c6"],
+                tuple(r.get(f"c{k}_sd") for k in range(2, 7)),
             )
         grids = self.grids()
         sex_f = {}

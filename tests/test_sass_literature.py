@@ -137,3 +137,11 @@ def test_freylaw2012_elbow_50pct_endurance(db):
     assert float(power_endurance_time(0.5, *db.endurance["elbow"][:2])) == pytest.approx(
         83.2, abs=0.1
     )
+
+
+def test_anderson2007_parameter_sds_are_kept(db):
+    """Anderson 2007 Table 3, knee extension, female 55-65: c2 1.286 ± 0.094, c3 1.141 ± 0.077,
+    c4 1.332 ± 0.319, c5 3.469 ± 0.832, c6 0.233 ± 0.133."""
+    c = db.resolved[("knee_extension", "F", "55-65")].model
+    assert (c.c2, c.c3, c.c4, c.c5, c.c6) == (1.286, 1.141, 1.332, 3.469, 0.233)
+    assert c.sd == (0.094, 0.077, 0.319, 0.832, 0.133)

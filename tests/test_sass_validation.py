@@ -35,7 +35,7 @@ def test_missing_sheet(data_copy):
 
 
 def test_missing_column(data_copy):
-    edit(data_copy, "strength.xlsx", "curves", {"I1": None})
+    edit(data_copy, "strength.xlsx", "curves", {"J1": None})
     assert "strength.xlsx!curves!A1: missing column 'c3_<rad, deg>'" in problems(data_copy)
 
 
@@ -77,7 +77,7 @@ def test_duplicate_grid_point(data_copy):
 
 def test_unknown_dof_group_and_source(data_copy):
     edit(
-        data_copy, "strength.xlsx", "curves", {"A2": "neck", "B4": "abduction", "M6": "nobody2020"}
+        data_copy, "strength.xlsx", "curves", {"A2": "neck", "B4": "abduction", "R6": "nobody2020"}
     )
     found = problems(data_copy)
     assert any(
@@ -94,7 +94,7 @@ def test_unknown_dof_group_and_source(data_copy):
         for p in found
     )
     assert any(
-        p.startswith("strength.xlsx!curves!M6: unknown source key 'nobody2020'") for p in found
+        p.startswith("strength.xlsx!curves!R6: unknown source key 'nobody2020'") for p in found
     )
 
 
@@ -113,9 +113,9 @@ def test_percentile_spec_outside_open_interval(db):
 
 
 def test_unit_that_does_not_match(data_copy):
-    edit(data_copy, "strength.xlsx", "curves", {"I1": "c3_Nm"})
+    edit(data_copy, "strength.xlsx", "curves", {"J1": "c3_Nm"})
     assert (
-        "strength.xlsx!curves!I1: header 'c3_Nm': unit 'Nm' does not fit angle; expected "
+        "strength.xlsx!curves!J1: header 'c3_Nm': unit 'Nm' does not fit angle; expected "
         "c3_<unit> with unit one of rad, deg"
     ) in problems(data_copy)
 
@@ -133,10 +133,10 @@ def test_degrees_header_is_converted(data_copy, db):
     )
     wb = load_workbook(data_copy / "strength.xlsx")
     ws = wb["curves"]
-    ws["I1"] = "c3_deg"
+    ws["J1"] = "c3_deg"
     for r in range(2, ws.max_row + 1):
-        if ws[f"I{r}"].value is not None:
-            ws[f"I{r}"] = ws[f"I{r}"].value * 180 / 3.141592653589793
+        if ws[f"J{r}"].value is not None:
+            ws[f"J{r}"] = ws[f"J{r}"].value * 180 / 3.141592653589793
     wb.save(data_copy / "strength.xlsx")
     edited = load_database(data_copy)
     key = ("knee_extension", "M", "18-25")
@@ -159,7 +159,7 @@ def test_dof_without_exactly_two_groups(data_copy, count):
 
 
 def test_every_problem_reported_at_once(data_copy):
-    edit(data_copy, "strength.xlsx", "curves", {"F2": "x", "G3": -1, "M4": "nope"})
+    edit(data_copy, "strength.xlsx", "curves", {"F2": "x", "G3": -1, "R4": "nope"})
     edit(data_copy, "fatigue.xlsx", "three_compartment", {"C2": "fast"})
     found = problems(data_copy)
     assert {p.split(":")[0] for p in found} >= {

@@ -374,7 +374,7 @@ def strength_workbook() -> list[SheetData]:
 
     curves = []
     for (joint, direction, sex, age), cells in TABLE3.items():
-        (c1, sd), (c2, _), (c3, _), (c4, _), (c5, _), (c6, _) = cells
+        (c1, sd), (c2, s2), (c3, s3), (c4, s4), (c5, s5), (c6, s6) = cells
         curves.append(
             (
                 joint,
@@ -385,12 +385,17 @@ def strength_workbook() -> list[SheetData]:
                 c1,
                 sd,
                 c2,
+                s2,
                 c3,
+                s3,
                 c4,
+                s4,
                 c5,
+                s5,
                 c6,
+                s6,
                 "anderson2007",
-                "Table 3 mean; c1_sd is the SD of c1",
+                "Table 3 mean and SD of each parameter",
             )
         )
 
@@ -409,10 +414,15 @@ def strength_workbook() -> list[SheetData]:
                 round(c1, 6),
                 round(sd, 6),
                 round(1.0 / width, 6),
+                None,
                 theta,
+                None,
                 round(c4, 6),
+                None,
                 round(c5, 6),
+                None,
                 0.0,
+                None,
                 source,
                 note,
             )
@@ -794,10 +804,15 @@ def strength_workbook() -> list[SheetData]:
                 "c1_mgh",
                 "c1_sd_mgh",
                 "c2_per_rad",
+                "c2_sd_per_rad",
                 "c3_rad",
+                "c3_sd_rad",
                 "c4_rad_s",
+                "c4_sd_rad_s",
                 "c5_rad_s",
+                "c5_sd_rad_s",
                 "c6_ratio",
+                "c6_sd_ratio",
                 "source",
                 "note",
             ],
@@ -916,7 +931,8 @@ README_STRENGTH = [
     "max(0, cos(c2*(theta-c3))) for 'cosine' (Anderson 2007) or exp(-(c2*(theta-c3))^2/2) for "
     "'gaussian' (RBDL gymnast set, c2 = 1/width). f_v(w) = (2c4c5 + w(c5-3c4)) / (2c4c5 + "
     "w(2c5-4c4)) for concentric w >= 0; eccentric w < 0: 1 + (p-1)*tanh(-w/c4), p = 1.1+0.2*c6. "
-    "Percentile P: c1 + z(P)*c1_sd. sex 'any' or age_group 'any' rows serve every agent; a "
+    "Percentile P: c1 + z(P)*c1_sd (the SDs of c2-c6 are kept as published; they do not "
+    "enter the percentile model). sex 'any' or age_group 'any' rows serve every agent; a "
     "missing female row uses the male row x sex_factors; a missing age group uses 18-25 x "
     "age_factors.",
     "grids: tau at own angle (angle_deg) x one optional neighbour angle; long format, one grid "
