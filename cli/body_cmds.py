@@ -14,7 +14,7 @@ import numpy as np
 
 from sass.agent import agent_from_spec
 from sgm.export import to_mjcf, to_urdf
-from sgm.figure import build_figure
+from sgm.figure import build_figure, seated_posture
 from sgm.posture import assess_posture
 
 from .params import CliError, data_option, database
@@ -91,15 +91,26 @@ def body() -> None:
     show_default=True,
     help="Weight hanging from the hand(s), e.g. 45N or 4.5kg.",
 )
+@click.option(
+    "--seat-height",
+    type=float,
+    default=None,
+    help="Seated figures: seat height [m]; sets knee and hip (feet flat, trunk "
+    "upright) before --posture is applied.",
+)
 @click.option("--strict", is_flag=True, help="Refuse angles outside the range of motion.")
 @click.option("--json", "as_json", is_flag=True, help="Print JSON.")
 @data_option
-def torques(spec, figure_name, posture, load_text, strict, as_json, data_dir) -> None:
+def torques(spec, figure_name, posture, load_text, seat_height, strict, as_json, data_dir) -> None:
     """Required joint torques of a held posture against the agent's strength."""
     load = parse_load(load_text)
     db = database(data_dir)
     fig = build_figure(agent_from_spec(spec, db), figure_name)
     q = parse_figure_posture(posture, fig, strict)
+    if seat_height is not None:
+        named = {i for i, d in enumerate(fig.dofs) if q[i] != 0.0}
+        seated = seated_posture(fig, seat_height)
+        q = np.where([i in named for i in range(len(q))], q, seated)
     r = assess_posture(fig, q, load)
     rows = [
         dict(
@@ -122,6 +133,7 @@ def torques(spec, figure_name, posture, load_text, strict, as_json, data_dir) ->
         "percent_capable": {x["dof"]: round(x["pc"], 3) for x in rows},
         "hand_position_m": [round(float(v), 5) for v in r.hand_position],
         "com_m": [round(float(v), 5) for v in r.com],
+        "worst_ratio": {d: round(float(v), 5) for d, v in r.worst_ratio().items()},
         "balanced": bool(r.balanced),
         "agent": fig.agent.describe(),
     }
@@ -144,14 +156,20 @@ def torques(spec, figure_name, posture, load_text, strict, as_json, data_dir) ->
     click.echo("-" * len(head))
     worst = max(range(len(rows)), key=lambda i: rows[i]["ratio"])
     for i, x in enumerate(rows):
-        flag = "  <- highest" if i == worst else ""
+        flag = "  <- highest" if i == worst and x["ratio"] > 0 else ""
         click.echo(
             f"{x['dof']:<12}{x['tau']:>11.1f}  {x['group']:<22}{x['tau_max']:>9.1f}"
             f"{x['ratio']:>8.2f}{x['pc']:>11.1f}{flag}"
         )
+    if len(set(r.strength_dofs)) < len(r.dofs):
+        worst = ", ".join(f"{d} {v:.2f}" for d, v in out["worst_ratio"].items())
+        click.echo(f"worse of the two sides: {worst}")
     click.echo("")
     h, c = out["hand_position_m"], out["com_m"]
-    click.echo(f"hand position: x {h[0]:.3f}  y {h[1]:.3f}  z {h[2]:.3f} m")
+    click.echo(
+        f"end effector ({' + '.join(fig.end_effectors)}): x {h[0]:.3f}  y {h[1]:.3f}  "
+        f"z {h[2]:.3f} m"
+    )
     click.echo(f"centre of mass: x {c[0]:.3f}  y {c[1]:.3f}  z {c[2]:.3f} m")
     lo, hi = (float(v) for v in fig.support_x)
     state = "balanced" if out["balanced"] else "NOT balanced"

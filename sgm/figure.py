@@ -16,6 +16,7 @@ from sass.errors import UnknownNameError
 from sass.figure import Joint, size_figure
 
 from .body import Body
+from .errors import SgmError
 
 
 @dataclass(frozen=True, eq=False)
@@ -100,3 +101,38 @@ def build_figure(agent: Agent, name: str = "sagittal") -> Figure:
         arrays["support_x"],
         arrays["landmarks"],
     )
+
+
+def seated_posture(fig: Figure, seat_height_m) -> np.ndarray:
+    """Joint angles [rad] that put the seat point at ``seat_height_m`` [m].
+
+    Feet flat with the shank vertical (ankle 0) and the pelvis upright (hip = knee), so the
+    thigh's pitch alone sets the height: ``z_seat = z_knee + L_thigh·cos(knee) − drop``, with
+    ``drop`` the seat point's depth below the hip joint. Solved in closed form per member.
+
+    Raises
+    ------
+    SgmError
+        If the figure has no seat, or the height is out of reach within the knee's range.
+    """
+    if fig.seat is None:
+        raise SgmError(f"figure {fig.name!r} has no seat; expected a seated figure")
+    lm = fig.landmarks
+    knee_z, hip_z = lm["knee"][..., 2], lm["hip"][..., 2]
+    drop = hip_z - lm["seat"][..., 2]
+    thigh = hip_z - knee_z
+    i_knee = next(i for i, j in enumerate(fig.joints) if j.strength_dof == "knee")
+    lo, hi = fig.body.lower[i_knee], fig.body.upper[i_knee]
+    reach = (knee_z + thigh * np.cos(hi) - drop, knee_z + thigh * np.cos(lo) - drop)
+    h = np.asarray(seat_height_m, dtype=float)
+    if np.any(h < reach[0] - 1e-12) or np.any(h > reach[1] + 1e-12):
+        raise SgmError(
+            f"seat height {np.ravel(h)[0]:.3f} m is out of reach: with feet flat this agent "
+            f"sits between {np.min(reach[0]):.3f} and {np.max(reach[1]):.3f} m"
+        )
+    knee = np.arccos(np.clip((h - knee_z + drop) / thigh, -1.0, 1.0))
+    q = np.zeros((*knee.shape, len(fig.joints)))
+    for i, j in enumerate(fig.joints):
+        if j.strength_dof in ("knee", "hip"):
+            q[..., i] = knee
+    return q

@@ -28,6 +28,8 @@ class PostureAssessment:
 
     Attributes
     ----------
+    dofs, strength_dofs
+        The figure's joints and the strength-database DOF of each.
     tau
         Required joint torque [N·m], in each DOF's sign convention.
     group
@@ -47,6 +49,7 @@ class PostureAssessment:
 
     figure: str
     dofs: tuple[str, ...]
+    strength_dofs: tuple[str, ...]
     tau: np.ndarray
     group: tuple[str, ...]
     tau_max: np.ndarray
@@ -57,6 +60,15 @@ class PostureAssessment:
     balanced: np.ndarray
     margin_m: np.ndarray
     seat_force_N: np.ndarray
+
+    def worst_ratio(self) -> dict[str, np.ndarray]:
+        """Per strength DOF, the worse of its joints' ratios (the two arms of a two-handed
+        figure are evaluated separately; the weaker side decides)."""
+        out: dict[str, np.ndarray] = {}
+        for i, dof in enumerate(self.strength_dofs):
+            r = self.ratio[..., i]
+            out[dof] = np.maximum(out[dof], r) if dof in out else r
+        return out
 
 
 def joint_strength(fig: Figure, q: np.ndarray, tau: np.ndarray):
@@ -132,7 +144,8 @@ def assess_posture(fig: Figure, q, load_N: float | np.ndarray = 0.0) -> PostureA
         figure=fig.name,
         dofs=fig.dofs,
         tau=tau,
-        group=tuple(np.asarray(names).reshape(-1, len(fig.dofs))[0]),
+        group=tuple(str(g) for g in np.asarray(names).reshape(-1, len(fig.dofs))[0]),
+        strength_dofs=tuple(j.strength_dof for j in fig.joints),
         tau_max=tau_max,
         ratio=ratio,
         percent_capable=percent_capable(tau, mean, sd),

@@ -59,7 +59,7 @@ def test_table_output():
     assert r.exit_code == 0
     line = next(x for x in r.output.splitlines() if x.startswith("shoulder"))
     assert "shoulder_flexion" in line and "<- highest" in line
-    assert "hand position: x 0.690" in r.output and "balance: balanced" in r.output
+    assert "end effector (grip): x 0.690" in r.output and "balance: balanced" in r.output
 
 
 def test_load_in_kilograms_equals_newtons():
@@ -133,3 +133,29 @@ def test_export_mjcf(tmp_path):
     assert root.tag == "mujoco"
     names = [j.get("name") for j in root.iter("joint")]
     assert names[:4] == ["ankle", "knee", "hip", "lumbar"] and "wrist_l" in names
+
+
+def test_seat_height_sets_the_seated_posture():
+    r = run(
+        "body",
+        "torques",
+        "--agent",
+        "F50",
+        "--figure",
+        "seated",
+        "--seat-height",
+        "0.45",
+        "--json",
+    )
+    out = json.loads(r.output)
+    assert r.exit_code == 0 and out["seat_force_N"] > 0
+    bad = run("body", "torques", "--agent", "F50", "--figure", "seated", "--seat-height", "1.5")
+    assert bad.exit_code == 2 and "seat height 1.500 m is out of reach" in bad.output
+    none = run("body", "torques", "--agent", "F50", "--seat-height", "0.45")
+    assert none.exit_code == 2 and "has no seat" in none.output
+
+
+def test_two_hands_worst_ratio_is_the_weaker_side():
+    out = torques("M50", "--figure", "sagittal-two-hands")
+    assert out["worst_ratio"]["wrist"] == max(out["ratio"]["wrist_r"], out["ratio"]["wrist_l"])
+    assert out["worst_ratio"]["wrist"] == out["ratio"]["wrist_l"]  # right-handed

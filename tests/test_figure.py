@@ -7,8 +7,9 @@ import pytest
 
 from sass import agent_from_spec, sample_population
 from sgm.dynamics import gravity_torques, inverse_dynamics
+from sgm.errors import SgmError
 from sgm.export import to_urdf
-from sgm.figure import build_figure
+from sgm.figure import build_figure, seated_posture
 from sgm.ik import solve_ik
 from sgm.kinematics import center_of_mass, point_position
 from sgm.posture import assess_posture
@@ -145,3 +146,14 @@ def test_ik_reaches_a_shelf(db):
     res = solve_ik(fig.body, np.zeros(7), target, "grip")
     assert np.linalg.norm(point_position(fig.body, res.q, "grip") - target) < 1e-3
     assert np.all(res.q >= fig.body.lower - 1e-12) and np.all(res.q <= fig.body.upper + 1e-12)
+
+
+@pytest.mark.parametrize("height", [0.38, 0.45, 0.60])
+def test_seated_posture_puts_the_seat_at_the_height(db, height):
+    fig = build_figure(agent_from_spec("M50", db), "seated")
+    q = seated_posture(fig, height)
+    assert point_position(fig.body, q, "seat")[2] == pytest.approx(height, abs=1e-12)
+    upper = point_position(fig.body, q, "upper_trunk") - point_position(fig.body, q, "seat")
+    assert upper[0] == pytest.approx(0.0, abs=1e-12)  # the trunk stays upright
+    with pytest.raises(SgmError, match="out of reach"):
+        seated_posture(fig, 2.0)
