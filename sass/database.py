@@ -339,7 +339,14 @@ class _Builder:
                     f"a second curve row for {key}, {combo[0]}, {combo[1]}; expected one",
                 )
             curves[key][combo] = Curve(
-                r["shape"], r["c1"], r["c1_sd"], r["c2"], r["c3"], r["c4"], r["c5"], r["c6"],
+                r["shape"],
+                r["c1"],
+                r["c1_sd"],
+                r["c2"],
+                r["c3"],
+                r["c4"],
+                r["c5"],
+                r["c6"],
                 tuple(r.get(f"c{k}_sd") for k in range(2, 7)),
             )
         grids = self.grids()
