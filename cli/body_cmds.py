@@ -17,7 +17,7 @@ from sgm.export import to_mjcf, to_urdf
 from sgm.figure import build_figure, seated_posture
 from sgm.posture import assess_posture
 
-from .params import CliError, data_option, database
+from .params import CliError, data_option, database, finite
 
 G = 9.81
 
@@ -44,6 +44,8 @@ def parse_figure_posture(text: str, fig, strict: bool) -> np.ndarray:
     degrees: dict[str, float] = {}
     for part in filter(None, (p.strip() for p in text.split(","))):
         key, eq, value = part.partition("=")
+        if key.strip() in degrees:
+            raise click.BadParameter(f"{key.strip()} is given twice", param_hint="--posture")
         try:
             degrees[key.strip()] = float(value)
         except ValueError:
@@ -95,6 +97,7 @@ def body() -> None:
     "--seat-height",
     type=float,
     default=None,
+    callback=finite,
     help="Seated figures: seat height [m]; sets knee and hip (feet flat, trunk "
     "upright) before --posture is applied.",
 )

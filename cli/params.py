@@ -48,6 +48,8 @@ def parse_posture(text: str | None, db: Database, option: str = "--posture") -> 
         key = key.strip()
         if not eq:
             raise click.BadParameter(f"{part.strip()!r} is not DOF=DEGREES", param_hint=option)
+        if key in out:
+            raise click.BadParameter(f"{key} is given twice", param_hint=option)
         if key not in db.dofs:
             raise click.BadParameter(
                 f"unknown DOF {key!r}; expected one of {', '.join(db.dofs)}", param_hint=option
@@ -61,6 +63,13 @@ def parse_posture(text: str | None, db: Database, option: str = "--posture") -> 
         if not math.isfinite(out[key]):
             raise click.BadParameter(f"{key}={value.strip()!r} is not finite", param_hint=option)
     return out
+
+
+def finite(ctx, param, value):
+    """click callback: refuse nan and inf for a float option."""
+    if value is not None and not math.isfinite(value):
+        raise click.BadParameter(f"{value} is not a finite number")
+    return value
 
 
 def posture_vector(posture_deg: dict[str, float], dofs) -> np.ndarray:

@@ -18,7 +18,7 @@ from sass.errors import RangeWarning
 from sass.report import figure2_rows, paper1990_rows, render_table, write_csv
 from sass.schema import WORKBOOKS
 
-from .params import CliError, data_option, database, parse_posture, posture_vector
+from .params import CliError, data_option, database, finite, parse_posture, posture_vector
 
 
 @click.group()
@@ -49,6 +49,7 @@ def validate(workbooks: tuple[Path, ...], data_dir: Path | None) -> None:
     "--velocity",
     type=float,
     default=None,
+    callback=finite,
     help="Joint velocity of --dof [deg/s], + = the DOF's positive direction.",
 )
 @click.option("--side", type=click.Choice(["right", "left"]), default="right", show_default=True)

@@ -38,6 +38,8 @@ LEFT_HANDED = {"M": 466 / (3577 + 466), "F": 190 / (1773 + 190)}
 def z_score(percentile) -> np.ndarray:
     """Standard-normal quantile of a percentile in (0, 100)."""
     p = np.asarray(percentile, dtype=float)
+    if np.any(np.isnan(p)):
+        raise AgentSpecError("percentile nan is not a number; expected a percentile in (0, 100)")
     if np.any((p <= 0) | (p >= 100)):
         bad = p[(p <= 0) | (p >= 100)].ravel()[0]
         raise AgentSpecError(f"percentile {bad:g} is outside (0, 100)")
@@ -355,8 +357,10 @@ def make_agent(
     body = db.body[sex]
     stature = body["stature_mean"] + zs * body["stature_sd"] if stature_m is None else stature_m
     mass = body["mass_mean"] + zs * body["mass_sd"] if mass_kg is None else mass_kg
-    if not (stature > 0 and mass > 0):
-        raise AgentSpecError(f"stature {stature:g} m and mass {mass:g} kg must be positive")
+    if not 0.5 <= stature <= 2.6:
+        raise AgentSpecError(f"stature {stature:g} m is outside [0.5, 2.6] m")
+    if not 10.0 <= mass <= 300.0:
+        raise AgentSpecError(f"mass {mass:g} kg is outside [10, 300] kg")
     label = name or f"{'female' if sex == 'F' else 'male'}:{percentile:g}"
     return Agent(
         db,

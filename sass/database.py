@@ -214,10 +214,22 @@ def _load_cached(stamp: tuple) -> Database:
 def build_database(paths: dict[str, Path]) -> Database:
     problems: list[Problem] = []
     tables = {name: read_workbook(p, WORKBOOKS[name], problems) for name, p in paths.items()}
-    if problems:  # structure first: cross-checks on broken sheets would only add noise
+    complete = all(
+        schema.name in tables[name] and tables[name][schema.name].complete
+        for name, sheets in WORKBOOKS.items()
+        for schema in sheets
+    )
+    if not complete:  # a missing sheet, column or unit: cross-checks would only add noise
         raise WorkbookError(problems)
+    # Rows with a bad cell were left out; the cross-checks run on the others, so one pass
+    # reports every problem.
     b = _Builder(tables, problems)
-    db = b.build(paths)
+    try:
+        db = b.build(paths)
+    except (KeyError, StopIteration, TypeError, ValueError):
+        if problems:  # a consequence of a row left out above; its cause is reported
+            raise WorkbookError(problems) from None
+        raise
     if problems:
         raise WorkbookError(problems)
     return db
@@ -496,8 +508,11 @@ class _Builder:
         for sheet in ("figures", "landmarks", "links", "masses", "points"):
             for _ in self.rows("figures.xlsx", sheet):  # source keys
                 pass
-        measures = {m for m, _ in lengths}
-        segments = {s for s, _ in inertia}
+        measures, segments = defaultdict(set), defaultdict(set)
+        for m, sex in lengths:
+            measures[m].add(sex)
+        for seg, sex in inertia:
+            segments[seg].add(sex)
         figures = parse_figures(
             self.t["figures.xlsx"], self.problems, self.dofs, measures, segments, self.bad
         )

@@ -83,15 +83,30 @@ def parse_figures(tables, problems, dofs, measures, segments, bad) -> dict[str, 
                     "above this row; expected 'floor' or an earlier landmark",
                 )
             m = r["measure"]
-            if not (
-                m == "stature" or m in measures or (m.startswith("deleva:") and m[7:] in segments)
-            ):
+            if m != "stature":
+                table_, key = (segments, m[7:]) if m.startswith("deleva:") else (measures, m)
+                if key not in table_:
+                    bad(
+                        table,
+                        i,
+                        "measure",
+                        f"unknown measure {m!r}; expected 'stature', a "
+                        "segment_lengths measure or deleva:<segment of segment_inertia>",
+                    )
+                elif not _both_sexes(table_[key]):
+                    bad(
+                        table,
+                        i,
+                        "measure",
+                        f"measure {m!r} has no row for "
+                        f"{_missing_sex(table_[key])}; a figure needs it for both sexes",
+                    )
+            if r["scale"] == 0:
                 bad(
                     table,
                     i,
-                    "measure",
-                    f"unknown measure {m!r}; expected 'stature', a "
-                    "segment_lengths measure or deleva:<segment of segment_inertia>",
+                    "scale",
+                    "scale 0 puts the landmark on its reference; expected a non-zero scale",
                 )
             known.add(r["landmark"])
             f["landmarks"].append((r["landmark"], r["relative_to"], m, r["axis"], r["scale"]))
@@ -116,7 +131,16 @@ def parse_figures(tables, problems, dofs, measures, segments, bad) -> dict[str, 
                 bad(table, i, "at", f"unknown landmark {r['at']!r}")
             axis = np.array([r["axis_x"], r["axis_y"], r["axis_z"]], dtype=float)
             if abs(np.linalg.norm(axis) - 1.0) > 1e-9:
-                bad(table, i, "axis_x", f"axis {tuple(axis)} is not a unit vector")
+                shown = ", ".join(f"{v:g}" for v in axis)
+                bad(
+                    table,
+                    i,
+                    "axis_x",
+                    f"axis ({shown}) is not a unit vector; expected "
+                    "axis_x² + axis_y² + axis_z² = 1",
+                )
+            if r["limbs"] != int(r["limbs"]):
+                bad(table, i, "limbs", f"limbs {r['limbs']:g} is not a whole number")
             if r["joint"] in joints:
                 bad(table, i, "joint", f"joint {r['joint']!r} is listed twice")
             joints[r["joint"]] = Joint(
@@ -139,9 +163,27 @@ def parse_figures(tables, problems, dofs, measures, segments, bad) -> dict[str, 
                 )
             if r["segment"] not in segments:
                 bad(table, i, "segment", f"unknown de Leva segment {r['segment']!r}")
+            elif not _both_sexes(segments[r["segment"]]):
+                bad(
+                    table,
+                    i,
+                    "segment",
+                    f"segment {r['segment']!r} has no segment_inertia row "
+                    f"for {_missing_sex(segments[r['segment']])}",
+                )
             for c in ("origin", "end"):
                 if r[c] not in known:
                     bad(table, i, c, f"unknown landmark {r[c]!r}")
+            if r["origin"] == r["end"]:
+                bad(
+                    table,
+                    i,
+                    "end",
+                    f"segment {r['segment']!r} runs from {r['origin']!r} to "
+                    "itself; expected two different landmarks",
+                )
+            if r["count"] != int(r["count"]):
+                bad(table, i, "count", f"count {r['count']:g} is not a whole number")
             loaded.add(r["joint"])
             f["masses"].append((r["joint"], r["segment"], int(r["count"]), r["origin"], r["end"]))
         ft_, fi, fr = f["row"]
@@ -179,6 +221,14 @@ def parse_figures(tables, problems, dofs, measures, segments, bad) -> dict[str, 
             seat or None,
         )
     return out
+
+
+def _both_sexes(sexes: set[str]) -> bool:
+    return "any" in sexes or {"M", "F"} <= sexes
+
+
+def _missing_sex(sexes: set[str]) -> str:
+    return " and ".join(s for s in ("M", "F") if s not in sexes) or "any"
 
 
 def _measure(db, measure: str, sex: np.ndarray, stature: np.ndarray) -> np.ndarray:

@@ -30,6 +30,7 @@ class Table:
     rows: tuple[dict[str, Any], ...]
     cells: tuple[dict[str, str], ...]
     extra: tuple[str, ...] = field(default=())  # headers outside the schema, kept verbatim
+    complete: bool = True  # False when the sheet, a required column or a unit is wrong
 
     def problem(self, i: int, column: str, message: str) -> Problem:
         """A problem at row ``i``'s cell of ``column`` (or the row's first cell)."""
@@ -79,8 +80,18 @@ def _check(col: Column, value: Any, unit_factor: float) -> tuple[Any, str | None
         return x, f"{x:g} must be greater than 0"
     if col.nonnegative and x < 0:
         return x, f"{x:g} must not be negative"
-    if (col.lo is not None and x < col.lo) or (col.hi is not None and x > col.hi):
-        return x, f"{x:g} is outside [{col.lo:g}, {col.hi:g}]"
+    si = x * unit_factor  # bounds are in SI, so a value typed in another unit is caught too
+    if (col.lo is not None and si < col.lo) or (col.hi is not None and si > col.hi):
+        floor = 0 if (col.nonnegative or col.positive) else None
+        lo = col.lo if col.lo is not None else floor
+        lo = "-inf" if lo is None else f"{lo:g}"
+        hi = "inf" if col.hi is None else f"{col.hi:g}"
+        if unit_factor == 1.0:
+            return x, f"{x:g} is outside [{lo}, {hi}]"
+        return x, (
+            f"{x:g} ({si:g} in SI units) is outside [{lo}, {hi}]; check the value and "
+            "the unit in the header"
+        )
     return x * unit_factor, None
 
 
@@ -99,8 +110,9 @@ def read_sheet(ws, file: str, schema: Sheet, problems: list[Problem]) -> Table:
         problems.append(
             Problem(file, schema.name, "A1", "the sheet is empty; expected a header row")
         )
-        return Table(file, schema.name, (), ())
+        return Table(file, schema.name, (), (), complete=False)
     kinds = {c.name: c.kind for c in schema.columns}
+    complete = True
     where: dict[str, tuple[int, float]] = {}  # column name -> (index, unit factor)
     extra = []
     for j, cell in enumerate(header):
@@ -125,6 +137,7 @@ def read_sheet(ws, file: str, schema: Sheet, problems: list[Problem]) -> Table:
                     f"{name}_<unit> with unit one of {expected_units(col.kind)}",
                 )
             )
+            complete = False
             continue
         if name in where:
             problems.append(Problem(file, schema.name, addr, f"column {name!r} appears twice"))
@@ -134,6 +147,7 @@ def read_sheet(ws, file: str, schema: Sheet, problems: list[Problem]) -> Table:
         if col.required and col.name not in where:
             want = col.name if col.kind == "text" else f"{col.name}_<{expected_units(col.kind)}>"
             problems.append(Problem(file, schema.name, "A1", f"missing column {want!r}"))
+            complete = False
     extra_at = {str(c.value).strip(): j for j, c in enumerate(header) if not _blank(c.value)}
     out, addrs = [], []
     for row_no, r in enumerate(rows, start=2):
@@ -141,6 +155,7 @@ def read_sheet(ws, file: str, schema: Sheet, problems: list[Problem]) -> Table:
             continue
         values: dict[str, Any] = {}
         cells: dict[str, str] = {}
+        ok = True
         for col in schema.columns:
             if col.name not in where:
                 continue
@@ -151,14 +166,16 @@ def read_sheet(ws, file: str, schema: Sheet, problems: list[Problem]) -> Table:
             v, msg = _check(col, value, f)
             if msg:
                 problems.append(Problem(file, schema.name, addr, msg))
+                ok = False
             values[col.name] = v
         for head in extra:
             j = extra_at[head]
             values[head] = r[j].value if j < len(r) else None
             cells[head] = f"{get_column_letter(j + 1)}{row_no}"
-        out.append(values)
-        addrs.append(cells)
-    return Table(file, schema.name, tuple(out), tuple(addrs), tuple(extra))
+        if ok:  # a row with a bad cell stays out of the cross-checks; its problem is reported
+            out.append(values)
+            addrs.append(cells)
+    return Table(file, schema.name, tuple(out), tuple(addrs), tuple(extra), complete)
 
 
 def read_workbook(

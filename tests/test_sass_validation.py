@@ -159,14 +159,27 @@ def test_dof_without_exactly_two_groups(data_copy, count):
 
 
 def test_every_problem_reported_at_once(data_copy):
-    edit(data_copy, "strength.xlsx", "curves", {"F2": "x", "G3": -1, "R4": "nope"})
+    """Cell problems and cross-reference problems come in one pass."""
+    edit(data_copy, "strength.xlsx", "curves", {"F2": "x", "G3": -1, "R4": "nope", "A5": "neck"})
     edit(data_copy, "fatigue.xlsx", "three_compartment", {"C2": "fast"})
+    edit(data_copy, "agents.xlsx", "agents", {"C3": 0})
     found = problems(data_copy)
     assert {p.split(":")[0] for p in found} >= {
         "strength.xlsx!curves!F2",
         "strength.xlsx!curves!G3",
+        "strength.xlsx!curves!R4",
+        "strength.xlsx!curves!A5",
         "fatigue.xlsx!three_compartment!C2",
+        "agents.xlsx!agents!C3",
     }
+
+
+def test_one_sided_bound_message(data_copy):
+    row = find_row(data_copy, "anthropometry.xlsx", "segment_inertia", segment="thigh", sex="F")
+    edit(data_copy, "anthropometry.xlsx", "segment_inertia", {f"F{row}": 150})
+    assert f"anthropometry.xlsx!segment_inertia!F{row}: 150 is outside [0, 100]" in problems(
+        data_copy
+    )
 
 
 def test_not_an_xlsx_file(data_copy):
