@@ -27,7 +27,7 @@ from .database import COMBOS, Curve, Database, MuscleGroup, load_database
 from .errors import AgentSpecError, RangeWarning, UnknownNameError
 from .interp import pchip
 from .schema import AGE_GROUPS, HANDS, SEXES
-from .strength import G, curve_shape, grid_eval, passive_moment, velocity_factor
+from .strength import G, curve_shape, grid_eval, passive_moment, size_moments, velocity_factor
 
 _NORMAL = NormalDist()
 SEX_WORDS = {"m": "M", "male": "M", "man": "M", "f": "F", "female": "F", "woman": "F"}
@@ -221,13 +221,9 @@ class Agent:
         sex = np.broadcast_to(self.sex, shape)
         age = np.broadcast_to(self.age_group, shape)
         mgh = np.broadcast_to(self.mass_kg * G * self.stature_m, shape)
-        mgh50 = (
-            np.where(
-                sex == "F",
-                db.body["F"]["mass_mean"] * db.body["F"]["stature_mean"],
-                db.body["M"]["mass_mean"] * db.body["M"]["stature_mean"],
-            )
-            * G
+        size_mean, size_var = (
+            np.where(sex == "F", size_moments(db.body["F"])[k], size_moments(db.body["M"])[k])
+            for k in (0, 1)
         )
         z = np.broadcast_to(self.strength_z, shape)
         mean = np.zeros(shape)
@@ -259,11 +255,14 @@ class Agent:
         posture = fv * factor
         clamped = clamped | nb_clamped
         posture = posture * self._hand_factor(g, side, shape)
-        if g.model == "curve":
-            own_scale, pop_scale = mgh, mgh50
-        else:
-            own_scale = pop_scale = 1.0
         person = np.maximum(mean + z * sd, 1e-3 * mean)  # a percentile never makes strength < 0
+        if g.model == "curve":
+            # The population varies in normalised strength and in body size (independently):
+            # T = (c1 + Z1·sd1)·mgh(Z2), so E[T] = c1·E[mgh] and
+            # Var[T] = (c1² + sd1²)(E[mgh]² + Var[mgh]) − c1² E[mgh]².
+            person = person * mgh
+            var = (mean**2 + sd**2) * (size_mean**2 + size_var) - (mean * size_mean) ** 2
+            mean, sd = mean * size_mean, np.sqrt(np.maximum(var, 0.0))
         capacity = np.broadcast_to(self.residual[..., gi] * self.multiplier[..., gi], shape)
         if warn and np.any(clamped):
             warnings.warn(
@@ -272,9 +271,9 @@ class Agent:
                 stacklevel=2,
             )
         return Strength(
-            tau_max=person * own_scale * posture * capacity,
-            mean=mean * pop_scale * posture,
-            sd=sd * pop_scale * posture,
+            tau_max=person * posture * capacity,
+            mean=mean * posture,
+            sd=sd * posture,
             clamped=np.asarray(clamped),
         )
 

@@ -22,6 +22,7 @@ from .errors import Problem, UnknownNameError, WorkbookError
 from .figure import parse_figures
 from .paths import default_data_dir
 from .schema import AGE_GROUPS, SEXES, WORKBOOKS
+from .strength import size_moments
 from .workbook import Table, read_workbook
 
 COMBOS = tuple((s, a) for s in SEXES for a in AGE_GROUPS)  # every (sex, age group) an agent has
@@ -372,6 +373,10 @@ class _Builder:
             key = self.group_of(table, i, r)
             if key:
                 age_f[(key, r["sex"], r["age_group"])] = r["factor"]
+        self.size_mean = {
+            r["sex"]: size_moments(r)[0]
+            for _, _, r in self.rows("anthropometry.xlsx", "stature_mass")
+        }
         resolved = {}
         mg = self.t[S]["muscle_groups"]
         for g in self.groups:
@@ -668,6 +673,9 @@ class _Builder:
                 if g.name not in sex_f:
                     return None, f"{g.name}: no female data and no sex_factors row"
                 factor, alt_sex = sex_f[g.name], "M"
+                if table is curves:
+                    # the ratio is of absolute torques; curves are per unit m·g·h of each sex
+                    factor *= self.size_mean["M"] / self.size_mean["F"]
             for a in (age, "any", "18-25"):
                 if (alt_sex, a) in table:
                     if a == "18-25" and age != "18-25":

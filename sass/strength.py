@@ -23,6 +23,24 @@ def curve_shape(theta, c2, c3, gaussian) -> np.ndarray:
     return np.where(gaussian, np.exp(-0.5 * u * u), np.maximum(np.cos(u), 0.0))
 
 
+def size_moments(body: dict) -> tuple[float, float]:
+    """Mean and variance of m·g·h [N·m] over a population of one sex.
+
+    Stature and mass are normal and move together (one z, as agents are built):
+    ``m·h = (m̄ + z·s_m)(h̄ + z·s_h) = a + b·z + c·z²`` with ``a = m̄h̄``, ``b = m̄s_h + h̄s_m``,
+    ``c = s_m s_h``, so ``E = g(a + c)`` and ``Var = g²(b² + 2c²)``.
+
+    Parameters
+    ----------
+    body
+        ``stature_mean``, ``stature_sd`` [m] and ``mass_mean``, ``mass_sd`` [kg].
+    """
+    m, sm = body["mass_mean"], body["mass_sd"]
+    h, sh = body["stature_mean"], body["stature_sd"]
+    a, b, c = m * h, m * sh + h * sm, sm * sh
+    return G * (a + c), G * G * (b * b + 2 * c * c)
+
+
 def velocity_factor(omega, c4, c5, c6) -> np.ndarray:
     """Torque–velocity factor f_v(ω) of Anderson et al. 2007. [-]
 

@@ -100,12 +100,31 @@ def test_ansur2_percentile_statures(db, spec, published_m):
 
 
 def test_tsunoda1993_elbow_flexion_by_sex(db):
-    """Tsunoda et al. (1993) Eur J Appl Physiol 66:235: elbow flexion peak 69.5 N·m at 60°
-    (men) and 35.4 N·m at 90° (women); the 50th-percentile agents reproduce them (the curves
-    were scaled to these points)."""
-    m = agent_from_spec("M50", db).tau_max("elbow", "flexion", posture(db, elbow=60))
-    f = agent_from_spec("F50", db).tau_max("elbow", "flexion", posture(db, elbow=90))
-    assert (m, f) == (pytest.approx(69.5, abs=0.05), pytest.approx(35.4, abs=0.05))
+    """Tsunoda et al. (1993) Eur J Appl Physiol 66:235: elbow flexion 69.5 N·m at 60° (18 men,
+    SE 4.3, so SD 18.2) and 35.4 N·m at 90° (15 women, SE 2.4, SD 9.3). The population mean and
+    SD of each sex at those angles reproduce them; the 50th-percentile agent (median body and
+    median normalised strength) lies within 1 % of the mean."""
+    m = agent_from_spec("M50", db).strength("elbow", "flexion", posture(db, elbow=60))
+    f = agent_from_spec("F50", db).strength("elbow", "flexion", posture(db, elbow=90))
+    assert (float(m.mean), float(m.sd)) == (
+        pytest.approx(69.5, abs=0.01),
+        pytest.approx(18.2, abs=0.01),
+    )
+    assert (float(f.mean), float(f.sd)) == (
+        pytest.approx(35.4, abs=0.01),
+        pytest.approx(9.3, abs=0.01),
+    )
+    assert float(m.tau_max) == pytest.approx(69.5, rel=0.01)
+    assert float(f.tau_max) == pytest.approx(35.4, rel=0.01)
+
+
+def test_delp1996_wrist_flexion(db):
+    """Delp et al. (1996): wrist flexion 12.2 ± 3.7 N·m at 40° flexion (10 men)."""
+    s = agent_from_spec("M50", db).strength("wrist", "flexion", posture(db, wrist=40))
+    assert (float(s.mean), float(s.sd)) == (
+        pytest.approx(12.2, abs=0.01),
+        pytest.approx(3.7, abs=0.01),
+    )
 
 
 def test_delp1996_wrist_extension_grid(db):
@@ -131,7 +150,9 @@ def test_freylaw2012_3cc_matches_power_models(db):
 
 
 def test_freylaw2012_elbow_50pct_endurance(db):
-    """data-sources.md §2.2 [computed]: elbow at 50 % MVC, 3CC 116 s vs power curve 83 s."""
+    """Regression ("golden") value, not a published one: data-sources.md §2.2 computed the 3CC
+    endurance of the elbow at 50 % MVC as 116 s (dt 0.01 s); the power curve of Frey-Law & Avin
+    2010 Table 2 gives 17.98·0.5^−2.21 = 83.2 s."""
     F, R, r = db.fatigue[("elbow", "any")]
     assert float(endurance_time(0.5, F, R, r)) == pytest.approx(116, abs=1)
     assert float(power_endurance_time(0.5, *db.endurance["elbow"][:2])) == pytest.approx(

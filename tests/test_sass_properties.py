@@ -174,6 +174,11 @@ def test_grid_exact_at_nodes_and_c1_between():
             left = (grid_eval(own, nb, tau, x, y)[0] - grid_eval(own, nb, tau, x - h, y)[0]) / h
             right = (grid_eval(own, nb, tau, x + h, y)[0] - grid_eval(own, nb, tau, x, y)[0]) / h
             assert left == pytest.approx(right, rel=1e-4, abs=1e-3)
+    for y in nb[1:-1]:  # and across the neighbour axis
+        for x in (np.radians(10.0), np.radians(70.0)):
+            left = (grid_eval(own, nb, tau, x, y)[0] - grid_eval(own, nb, tau, x, y - h)[0]) / h
+            right = (grid_eval(own, nb, tau, x, y + h)[0] - grid_eval(own, nb, tau, x, y)[0]) / h
+            assert left == pytest.approx(right, rel=1e-4, abs=1e-3)
 
 
 def test_pchip_agrees_with_scipy():
@@ -257,3 +262,20 @@ def test_grid_dataclass_is_read_only(db):
     assert isinstance(res.model, Grid)
     with pytest.raises(ValueError):
         res.model.tau[0, 0] = 1.0
+
+
+@pytest.mark.parametrize(
+    ("dof", "direction", "deg"),
+    [("elbow", "flexion", 60), ("knee", "extension", 60), ("shoulder", "flexion", 90)],
+)
+def test_population_mean_and_sd_match_a_sampled_population(db, dof, direction, deg):
+    """The mean and SD used for percent capable are those of the agents sample_population draws
+    (body size and normalised strength vary independently): a Monte-Carlo check."""
+    pop = sample_population(40_000, seed=9, sexes=("female",), db=db)
+    q = posture(db, **{dof: deg})
+    taus = pop.tau_max(dof, direction, q)
+    s = agent_from_spec("F50", db).strength(dof, direction, q)
+    assert taus.mean() == pytest.approx(float(s.mean), rel=0.01)
+    assert taus.std() == pytest.approx(float(s.sd), rel=0.03)
+    share = 100 * np.mean(taus > 0.8 * float(s.mean))
+    assert share == pytest.approx(float(s.percent_capable(0.8 * s.mean)), abs=1.5)

@@ -293,3 +293,24 @@ def test_libreoffice_round_trip(data_copy, tmp_path):
         )
     db = load_database(out)
     assert db.counts == load_database(data_copy).counts
+
+
+def test_sex_factor_on_a_curve_keeps_the_absolute_ratio(data_copy):
+    """Without female elbow-flexion rows, women come from the men's curve × sex_factors: the
+    population means keep Tsunoda's absolute ratio 35.4/69.5 = 0.509 (not shrunk twice by the
+    per-m·g·h normalisation)."""
+    import numpy as np
+    from openpyxl import load_workbook as open_wb
+
+    path = data_copy / "strength.xlsx"
+    wb = open_wb(path)
+    ws = wb["curves"]
+    for r in range(ws.max_row, 1, -1):
+        if (ws[f"A{r}"].value, ws[f"B{r}"].value, ws[f"C{r}"].value) == ("elbow", "flexion", "F"):
+            ws.delete_rows(r)
+    wb.save(path)
+    db = load_database(data_copy)
+    q = np.radians([0, 0, 0, 0, 0, 60, 0])
+    f = agent_from_spec("F50", db).strength("elbow", "flexion", q)
+    m = agent_from_spec("M50", db).strength("elbow", "flexion", q)
+    assert float(f.mean / m.mean) == pytest.approx(round(35.4 / 69.5, 4), rel=1e-9)

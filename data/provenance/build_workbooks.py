@@ -15,8 +15,9 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parents[1]))
 
-from anderson2007_table3 import GYMNAST, GYMNAST_SUBJECT, TABLE3  # noqa: E402
+from anderson2007_table3 import GYMNAST, TABLE3  # noqa: E402
 
+from sass.strength import size_moments  # noqa: E402
 from sass.write import SheetData, write_workbook  # noqa: E402
 
 G = 9.81  # m/s^2, as in Anderson et al. 2007 (RBDL's m*g*h normalisation)
@@ -24,12 +25,32 @@ MC = "modelling_choice"
 
 # ANSUR II means (data-sources.md §3.3a): mass [kg], stature [m]. The 50th-percentile agent of
 # each sex therefore reproduces a cited population torque when c1 is normalised by these.
-ANSUR_MEAN = {"M": (85.5, 1.7562), "F": (67.8, 1.6285)}
+# ANSUR II mass [kg] and stature [m], mean and SD (data-sources.md §3.3a). c1 is normalised by
+# the population mean of m·g·h, so the population mean torque reproduces a cited figure.
+ANSUR = {
+    "M": {"mass_mean": 85.5, "mass_sd": 14.2, "stature_mean": 1.7562, "stature_sd": 0.0686},
+    "F": {"mass_mean": 67.8, "mass_sd": 11.0, "stature_mean": 1.6285, "stature_sd": 0.0642},
+}
 
 
 def mgh(sex: str) -> float:
-    m, h = ANSUR_MEAN[sex]
-    return m * G * h
+    """Population mean of m·g·h [N·m] (sass.strength.size_moments)."""
+    return size_moments(ANSUR[sex])[0]
+
+
+def size_cv2(sex: str) -> float:
+    """Squared coefficient of variation of m·g·h over the population of one sex."""
+    mean, var = size_moments(ANSUR[sex])
+    return var / mean**2
+
+
+def normalised_cv(cv_abs: float, sex: str) -> float:
+    """CV of c1 given the CV of absolute strength, removing the body-size part [computed].
+
+    Absolute strength T = c1·mgh with c1 and mgh independent, so
+    1 + CV_T² = (1 + CV_c1²)(1 + CV_mgh²).
+    """
+    return math.sqrt(max(0.0, (1 + cv_abs**2) / (1 + size_cv2(sex)) - 1))
 
 
 def gauss(theta: float, peak: float, width: float) -> float:
@@ -399,11 +420,17 @@ def strength_workbook() -> list[SheetData]:
             )
         )
 
-    def upper(joint, direction, sex, peak_nm, cv_or_sd, note, source, sd_is_abs=False):
+    def upper(joint, direction, sex, peak_nm, cv_abs, note, source):
+        """A gymnast-shaped curve whose population mean peak is ``peak_nm`` [N·m] and whose
+        absolute strength has the CV ``cv_abs`` (body size and normalised strength together)."""
         _, w_max, theta, width, tvh = GYMNAST[(joint, direction)]
         c4, c5 = c4_c5(w_max, tvh)
         c1 = peak_nm / mgh(sex)
-        sd = (cv_or_sd / mgh(sex)) if sd_is_abs else cv_or_sd * c1
+        cv1 = normalised_cv(cv_abs, sex)
+        sd = cv1 * c1
+        note += (f"; c1 = peak/E[m g h] of ANSUR II {sex}; c1_sd: CV {cv_abs:.3f} of absolute "
+                 f"strength less the body-size CV {math.sqrt(size_cv2(sex)):.3f} = {cv1:.3f} "
+                 "[computed]")
         curves.append(
             (
                 joint,
@@ -437,12 +464,10 @@ def strength_workbook() -> list[SheetData]:
             "flexion",
             sex,
             peak,
-            sd,
-            f"modelling choice: gymnast shape, peak scaled "
-            f"so that tau({at} deg) = {tau} N m (tsunoda1993); c1 = tau/(m g h) of the ANSUR II "
-            f"{sex} mean",
+            sd / tau,
+            f"modelling choice: gymnast shape, population mean scaled so that tau({at} deg) = "
+            f"{tau} N m, SD {sd} (tsunoda1993)",
             "tsunoda1993",
-            sd_is_abs=True,
         )
         upper(
             "elbow",
@@ -470,8 +495,7 @@ def strength_workbook() -> list[SheetData]:
             "modelling choice: gymnast shape, "
             "least-squares scale through koski_mcgill1994 (89.9 N m at 0 deg, 68.6 at 45 deg)"
             + ("; women x0.5 (shoulder_sex1989)" if sex == "F" else "")
-            + "; SD from CV 0.277 "
-            "(ladelfa2017)",
+            + "; CV 0.277 (ladelfa2017)",
             "koski_mcgill1994",
         )
         upper(
@@ -513,12 +537,11 @@ def strength_workbook() -> list[SheetData]:
             "(delp1996)" + ("; women x0.641 (wrist_sex2025)" if sex == "F" else ""),
             "delp1996",
         )
-    # Lumbar: no population magnitude by sex; the gymnast magnitude (normalised by his own m g h)
-    # for men, and women at 0.65 of men (kumar1995: 60-70 %).
-    m_g, h_g = GYMNAST_SUBJECT
+    # Lumbar: no population magnitude by sex; the gymnast's absolute torque is taken as the
+    # male population mean (not scaled up by the heavier ANSUR man: per-kilogram strength of an
+    # elite gymnast would overstate an average man), and women at 0.65 of men (kumar1995).
     for direction in ("extension", "flexion"):
-        tau_iso = GYMNAST[("lumbar", direction)][0]
-        male_abs = tau_iso / (m_g * G * h_g) * mgh("M")
+        male_abs = GYMNAST[("lumbar", direction)][0]
         for sex, f in (("M", 1.0), ("F", 0.65)):
             upper(
                 "lumbar",
@@ -526,9 +549,8 @@ def strength_workbook() -> list[SheetData]:
                 sex,
                 f * male_abs,
                 0.277,
-                "modelling choice: no "
-                "population trunk torque by sex was readable; gymnast magnitude normalised by "
-                "his m g h"
+                "modelling choice: no population trunk torque by sex was readable; the "
+                "gymnast's absolute torque (one elite male, 69.6 kg) as the male mean"
                 + ("; women x0.65 (kumar1995, 60-70 %)" if sex == "F" else "")
                 + "; SD from CV 0.277 (ladelfa2017)",
                 "gymnast_rbdl",
