@@ -111,9 +111,19 @@ def torques(spec, figure_name, posture, load_text, seat_height, strict, as_json,
     fig = build_figure(agent_from_spec(spec, db), figure_name)
     q = parse_figure_posture(posture, fig, strict)
     if seat_height is not None:
-        named = {i for i, d in enumerate(fig.dofs) if q[i] != 0.0}
+        if fig.seat is None:
+            raise CliError(f"--seat-height: figure {fig.name!r} has no seat; use --figure seated")
+        fig = fig.with_seat_height(seat_height)
+        named = {i for i in range(len(q)) if q[i] != 0.0}
         seated = seated_posture(fig, seat_height)
         q = np.where([i in named for i in range(len(q))], q, seated)
+    if fig.seat is not None and float(fig.seat_gap(q)) < -0.01:
+        click.echo(
+            f"warning: the seat point is {-100 * float(fig.seat_gap(q)):.1f} cm below the "
+            f"seat surface ({float(fig.seat_height_m):.3f} m); the seat is taken as "
+            "touching",
+            err=True,
+        )
     r = assess_posture(fig, q, load)
     rows = [
         dict(
@@ -137,11 +147,20 @@ def torques(spec, figure_name, posture, load_text, seat_height, strict, as_json,
         "hand_position_m": [round(float(v), 5) for v in r.hand_position],
         "com_m": [round(float(v), 5) for v in r.com],
         "worst_ratio": {d: round(float(v), 5) for d, v in r.worst_ratio().items()},
+        "clamped": {d: bool(r.clamped[i]) for i, d in enumerate(r.dofs)},
         "balanced": bool(r.balanced),
         "agent": fig.agent.describe(),
     }
     if fig.seat is not None:
         out["seat_force_N"] = round(float(r.seat_force_N), 3)
+        out["seat_height_m"] = round(float(fig.seat_height_m), 4)
+    edge = [d for d, c in out["clamped"].items() if c]
+    if edge:
+        click.echo(
+            f"warning: strength of {', '.join(edge)} taken at the edge of its table (an "
+            "angle lies outside the published range)",
+            err=True,
+        )
     if as_json:
         click.echo(json.dumps(out, indent=2))
         return
@@ -184,7 +203,7 @@ def torques(spec, figure_name, posture, load_text, seat_height, strict, as_json,
     )
     if fig.seat is not None:
         click.echo(
-            f"seat carries {out['seat_force_N']:.1f} N"
+            f"seat at {out['seat_height_m']:.3f} m carries {out['seat_force_N']:.1f} N"
             + (" (lift-off)" if out["seat_force_N"] == 0 else "")
         )
 

@@ -14,11 +14,33 @@ from .agent import Agent
 def strength_curves(
     agent: Agent, dof: str, q: np.ndarray, path: str | Path, n_lines: int = 3
 ) -> Path:
-    """Plot both muscle groups of ``dof`` over its range of motion and save to ``path``.
+    """Plot both muscle groups of ``dof`` (see :func:`curve_figure`) and save to ``path``,
+    atomically."""
+    fig = curve_figure(agent, dof, q, n_lines)
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(
+        prefix=f".{path.stem}-", suffix=path.suffix or ".png", dir=path.parent
+    )
+    os.close(fd)
+    try:
+        fig.savefig(tmp)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    finally:
+        plt.close(fig)
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+    return path
+
+
+def curve_figure(agent: Agent, dof: str, q: np.ndarray, n_lines: int = 3):
+    """A matplotlib figure of both muscle groups of ``dof`` over its range of motion.
 
     Where a group's strength depends on a neighbouring DOF, one line is drawn for each of
     ``n_lines`` neighbour angles spread over the neighbour's table (other DOFs stay at ``q``).
-    The file is written atomically.
     """
     import matplotlib
 
@@ -41,7 +63,8 @@ def strength_curves(
         else:
             angles = [None]
         styles = ["-", "--", ":", "-."]
-        for k, a in enumerate(angles):
+        drawn: list[tuple[np.ndarray, object]] = []  # (curve, line) so equal curves share one
+        for a in angles:
             Q = np.repeat(q[None, :], theta.size, axis=0)
             Q[:, i] = theta
             label = f"{g.direction}"
@@ -49,9 +72,19 @@ def strength_curves(
                 Q[:, db.dof_index(nb)] = a
                 label += f", {nb} {np.degrees(a):.0f}°"
             tau = agent.tau_max(g.dof, g.direction, Q, warn=False)
-            ax.plot(
-                np.degrees(theta), tau, styles[k % 4], color=colours[g.sign], label=label, lw=1.8
+            same = next((line for t, line in drawn if np.allclose(t, tau)), None)
+            if same is not None:
+                same.set_label(f"{same.get_label()} (= {np.degrees(a):.0f}°)")
+                continue
+            (line,) = ax.plot(
+                np.degrees(theta),
+                tau,
+                styles[len(drawn) % 4],
+                color=colours[g.sign],
+                label=label,
+                lw=1.8,
             )
+            drawn.append((tau, line))
     d = agent.describe()
     ax.set_xlabel(f"{dof} angle [deg]  (+ = {db.positive_motion[dof]})")
     ax.set_ylabel("maximum isometric torque τmax [N·m]")
@@ -64,18 +97,4 @@ def strength_curves(
     ax.grid(alpha=0.3)
     ax.legend(frameon=False, fontsize=9)
     fig.tight_layout()
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(
-        prefix=f".{path.stem}-", suffix=path.suffix or ".png", dir=path.parent
-    )
-    os.close(fd)
-    try:
-        fig.savefig(tmp)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    finally:
-        plt.close(fig)
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
+    return fig

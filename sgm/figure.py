@@ -7,7 +7,7 @@ they become a batched ``Body`` (one member per agent of a population).
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -17,6 +17,7 @@ from sass.figure import Joint, size_figure
 
 from .body import Body
 from .errors import SgmError
+from .kinematics import point_position
 
 
 @dataclass(frozen=True, eq=False)
@@ -31,6 +32,17 @@ class Figure:
     seat: str | None
     support_x: np.ndarray  # (..., 2) heel and toe x [m]
     landmarks: Mapping[str, np.ndarray]
+    seat_height_m: np.ndarray | None = None  # height of the seat surface [m], seated figures
+
+    def with_seat_height(self, height_m) -> Figure:
+        """A copy whose seat surface is at ``height_m`` [m]."""
+        if self.seat is None:
+            raise SgmError(f"figure {self.name!r} has no seat; expected a seated figure")
+        return replace(self, seat_height_m=np.asarray(height_m, dtype=float))
+
+    def seat_gap(self, q) -> np.ndarray:
+        """Height of the seat point above the seat surface [m] (< 0: pressed into it)."""
+        return point_position(self.body, q, self.seat)[..., 2] - self.seat_height_m
 
     @property
     def dofs(self) -> tuple[str, ...]:
@@ -91,7 +103,7 @@ def build_figure(agent: Agent, name: str = "sagittal") -> Figure:
         base_mass=arrays["base_mass"],
         base_com=arrays["base_com"],
     )
-    return Figure(
+    fig = Figure(
         name,
         agent,
         body,
@@ -101,6 +113,11 @@ def build_figure(agent: Agent, name: str = "sagittal") -> Figure:
         arrays["support_x"],
         arrays["landmarks"],
     )
+    if fig.seat is not None:
+        # a standard chair: thigh level with the knee (knee 90°, shank upright)
+        lm = fig.landmarks
+        fig = fig.with_seat_height(lm["knee"][..., 2] - (lm["hip"][..., 2] - lm["seat"][..., 2]))
+    return fig
 
 
 def seated_posture(fig: Figure, seat_height_m) -> np.ndarray:

@@ -10,6 +10,7 @@ percent of the agent's sex capable of it.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -45,6 +46,9 @@ class PostureAssessment:
         of the COM inside the feet [m].
     seat_force_N
         Vertical force the seat carries [N] (0 when there is no seat or after lift-off).
+    clamped
+        True where an angle lay outside the joint's strength table (or neighbour table) and
+        the strength was taken at the table's edge.
     """
 
     figure: str
@@ -60,6 +64,7 @@ class PostureAssessment:
     balanced: np.ndarray
     margin_m: np.ndarray
     seat_force_N: np.ndarray
+    clamped: np.ndarray
 
     def worst_ratio(self) -> dict[str, np.ndarray]:
         """Per strength DOF, the worse of its joints' ratios (the two arms of a two-handed
@@ -71,14 +76,22 @@ class PostureAssessment:
         return out
 
 
-def joint_strength(fig: Figure, q: np.ndarray, tau: np.ndarray):
-    """τmax, population mean and SD [N·m] of the group resisting ``tau`` at each joint.
+class JointStrength(NamedTuple):
+    """Per joint (..., n): τmax, population mean and SD [N·m] of the resisting group, its
+    name, and whether a strength table was clamped."""
 
-    Returns arrays (..., n) and the group names (..., n) chosen by the sign of ``tau``.
-    """
+    tau_max: np.ndarray
+    mean: np.ndarray
+    sd: np.ndarray
+    group: np.ndarray
+    clamped: np.ndarray
+
+
+def joint_strength(fig: Figure, q: np.ndarray, tau: np.ndarray) -> JointStrength:
+    """Strength of the group resisting ``tau`` (chosen by its sign) at each joint."""
     agent, db = fig.agent, fig.agent.db
     q_side = {side: fig.strength_q(q, side) for side in ("right", "left")}
-    out_max, out_mean, out_sd, names = [], [], [], []
+    out_max, out_mean, out_sd, names, clamped = [], [], [], [], []
     for i, j in enumerate(fig.joints):
         side = j.side if j.side != "none" else "right"
         pos = next(g for g in db.groups if g.dof == j.strength_dof and g.sign > 0)
@@ -90,11 +103,13 @@ def joint_strength(fig: Figure, q: np.ndarray, tau: np.ndarray):
         out_mean.append(j.limbs * np.where(use_pos, sp.mean, sn.mean))
         out_sd.append(j.limbs * np.where(use_pos, sp.sd, sn.sd))
         names.append(np.where(use_pos, pos.name, neg.name))
-    return (
+        clamped.append(np.where(use_pos, sp.clamped, sn.clamped))
+    return JointStrength(
         np.stack(out_max, -1),
         np.stack(out_mean, -1),
         np.stack(out_sd, -1),
         np.stack(names, -1),
+        np.stack(clamped, -1),
     )
 
 
@@ -114,16 +129,18 @@ def required_torques(fig: Figure, q: np.ndarray, load_N=0.0, seat_force_N=0.0) -
 def seat_force(fig: Figure, q: np.ndarray, load_N=0.0) -> np.ndarray:
     """The upward seat force [N] that best relieves the joints, between 0 and body weight.
 
-    Feet and seat together make the seated figure statically indeterminate; we take the seat
-    force that minimises Σ(τᵢ/τmaxᵢ)² (a modelling choice: people share load to stay
-    comfortable). It is 0 after lift-off.
+    Feet and seat together make the seated figure statically indeterminate; while the seat
+    point touches the seat surface (within 1 mm) we take the seat force that minimises
+    Σ(τᵢ/τmaxᵢ)² (a modelling choice: people share load to stay comfortable). Once the seat
+    point has risen off the seat (lift-off) the force is 0.
     """
     tau0 = required_torques(fig, q, load_N, 0.0)
     a = tau0 - required_torques(fig, q, load_N, 1.0)  # τ(F) = τ0 − F·a
-    w = 1.0 / np.maximum(joint_strength(fig, q, tau0)[0], 1e-6) ** 2
+    w = 1.0 / np.maximum(joint_strength(fig, q, tau0).tau_max, 1e-6) ** 2
     f = np.sum(w * tau0 * a, -1) / np.maximum(np.sum(w * a * a, -1), 1e-12)
     weight = 9.81 * (fig.body.mass.sum(-1) + fig.body.base_mass)
-    return np.clip(f, 0.0, weight)
+    touching = fig.seat_gap(q) <= 1e-3
+    return np.where(touching, np.clip(f, 0.0, weight), 0.0)
 
 
 def assess_posture(fig: Figure, q, load_N: float | np.ndarray = 0.0) -> PostureAssessment:
@@ -135,7 +152,7 @@ def assess_posture(fig: Figure, q, load_N: float | np.ndarray = 0.0) -> PostureA
     load = np.asarray(load_N, dtype=float)
     seat = seat_force(fig, q, load) if fig.seat is not None else np.zeros(load.shape)
     tau = required_torques(fig, q, load, seat)
-    tau_max, mean, sd, names = joint_strength(fig, q, tau)
+    tau_max, mean, sd, names, clamped = joint_strength(fig, q, tau)
     with np.errstate(divide="ignore"):
         ratio = np.where(tau_max > 0, np.abs(tau) / tau_max, np.inf)
     hand = np.mean([point_position(fig.body, q, e) for e in fig.end_effectors], axis=0)
@@ -154,4 +171,5 @@ def assess_posture(fig: Figure, q, load_N: float | np.ndarray = 0.0) -> PostureA
         balanced=bal.balanced | (seat > 0),
         margin_m=bal.margin_m,
         seat_force_N=seat,
+        clamped=clamped,
     )

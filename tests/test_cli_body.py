@@ -29,7 +29,7 @@ def torques(agent, *extra):
         *extra,
     )
     assert r.exit_code == 0, r.output
-    return json.loads(r.output)
+    return json.loads(r.stdout)
 
 
 def test_shoulder_carries_the_largest_ratio_and_f05_is_less_capable():
@@ -104,7 +104,7 @@ def test_two_hands_and_seated():
         "knee=90,hip=90",
         "--json",
     )
-    out = json.loads(seated.output)
+    out = json.loads(seated.stdout)
     assert out["seat_force_N"] > 0 and out["balanced"] is True
 
 
@@ -147,7 +147,7 @@ def test_seat_height_sets_the_seated_posture():
         "0.45",
         "--json",
     )
-    out = json.loads(r.output)
+    out = json.loads(r.stdout)
     assert r.exit_code == 0 and out["seat_force_N"] > 0
     bad = run("body", "torques", "--agent", "F50", "--figure", "seated", "--seat-height", "1.5")
     assert bad.exit_code == 2 and "seat height 1.500 m is out of reach" in bad.output
@@ -159,3 +159,29 @@ def test_two_hands_worst_ratio_is_the_weaker_side():
     out = torques("M50", "--figure", "sagittal-two-hands")
     assert out["worst_ratio"]["wrist"] == max(out["ratio"]["wrist_r"], out["ratio"]["wrist_l"])
     assert out["worst_ratio"]["wrist"] == out["ratio"]["wrist_l"]  # right-handed
+
+
+def test_seat_lift_off_when_standing():
+    """A standing (or leaning) seated figure has left the seat: the seat carries nothing."""
+    r = run(
+        "body",
+        "torques",
+        "--agent",
+        "M50",
+        "--figure",
+        "seated",
+        "--posture",
+        "ankle=10",
+        "--json",
+    )
+    out = json.loads(r.stdout)
+    assert out["seat_force_N"] == 0.0
+    assert out["seat_height_m"] == pytest.approx(0.428, abs=0.01)  # knee height − seat drop
+
+
+def test_clamped_strength_is_reported():
+    r = run("body", "torques", "--agent", "M50", "--posture", "shoulder=170,wrist=50", "--json")
+    assert r.exit_code == 0
+    out = json.loads(r.stdout)
+    assert out["clamped"]["wrist"] is True and out["clamped"]["knee"] is False
+    assert "warning: strength of" in r.stderr and "wrist" in r.stderr

@@ -58,7 +58,7 @@ def test_query_json():
         "--json",
     )
     assert r.exit_code == 0
-    out = json.loads(r.output)
+    out = json.loads(r.stdout)
     assert set(out) == {
         "tau_max_Nm",
         "mean_Nm",
@@ -95,8 +95,8 @@ def test_query_velocity_lowers_concentric_strength():
         "elbow=90",
         "--json",
     ]
-    still = json.loads(run(*base).output)["tau_max_Nm"]
-    moving = json.loads(run(*base, "--velocity", "120").output)["tau_max_Nm"]
+    still = json.loads(run(*base).stdout)["tau_max_Nm"]
+    moving = json.loads(run(*base, "--velocity", "120").stdout)["tau_max_Nm"]
     assert moving < still
 
 
@@ -180,13 +180,13 @@ def test_template_refuses_overwrite_and_round_trip(tmp_path):
         "--data",
         str(target),
     ]
-    before = json.loads(run(*q).output)["tau_max_Nm"]
+    before = json.loads(run(*q).stdout)["tau_max_Nm"]
     wb = load_workbook(target / "strength.xlsx")
     c1 = wb["curves"][f"F{row}"].value
     wb.close()
     edit(target, "strength.xlsx", "curves", {f"F{row}": 2 * c1})
     assert run("sass", "validate", "--data", str(target)).exit_code == 0
-    after = json.loads(run(*q).output)["tau_max_Nm"]
+    after = json.loads(run(*q).stdout)["tau_max_Nm"]
     assert after == pytest.approx(2 * before, rel=1e-4)
 
 
@@ -203,3 +203,20 @@ def test_cli_reference_is_current():
 
     doc = Path(__file__).resolve().parents[1] / "docs" / "cli.md"
     assert doc.read_text() == reference(), "regenerate: python -m cli.docs > docs/cli.md"
+
+
+def test_curve_figure_lines_and_labels(db):
+    """Knee: extension, and flexion at three hip angles (it depends on the hip); the axes name
+    their units."""
+    import numpy as np
+
+    from sass import agent_from_spec
+    from sass.plots import curve_figure
+
+    fig = curve_figure(agent_from_spec("M50", db), "knee", np.zeros(7))
+    ax = fig.axes[0]
+    labels = [line.get_label() for line in ax.get_lines()]
+    assert labels == ["flexion, hip 0°", "flexion, hip 45°", "flexion, hip 90°", "extension"]
+    assert "[deg]" in ax.get_xlabel() and "[N·m]" in ax.get_ylabel()
+    elbow = curve_figure(agent_from_spec("F50", db), "elbow", np.zeros(7))
+    assert elbow.axes[0].get_lines()[0].get_label() == ("flexion, shoulder 0° (= 150°)")

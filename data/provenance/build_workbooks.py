@@ -428,9 +428,11 @@ def strength_workbook() -> list[SheetData]:
         c1 = peak_nm / mgh(sex)
         cv1 = normalised_cv(cv_abs, sex)
         sd = cv1 * c1
-        note += (f"; c1 = peak/E[m g h] of ANSUR II {sex}; c1_sd: CV {cv_abs:.3f} of absolute "
-                 f"strength less the body-size CV {math.sqrt(size_cv2(sex)):.3f} = {cv1:.3f} "
-                 "[computed]")
+        note += (
+            f"; c1 = peak/E[m g h] of ANSUR II {sex}; c1_sd: CV {cv_abs:.3f} of absolute "
+            f"strength less the body-size CV {math.sqrt(size_cv2(sex)):.3f} = {cv1:.3f} "
+            "[computed]"
+        )
         curves.append(
             (
                 joint,
