@@ -9,6 +9,7 @@ repository root to rebuild them.
 from __future__ import annotations
 
 import math
+import re
 import sys
 from pathlib import Path
 
@@ -70,7 +71,9 @@ def c4_c5(omega_max: float, tv_half: float) -> tuple[float, float]:
 
 D = math.radians
 
-SOURCES_STRENGTH = [
+#: Every reference of the shipped data, once; each workbook's sources sheet lists the keys its
+#: rows name.
+REFERENCES = [
     (
         "anderson2007",
         "Anderson DE, Madigan ML, Nussbaum MA",
@@ -284,6 +287,184 @@ SOURCES_STRENGTH = [
         "-",
         "",
     ),
+    (
+        "ansur2012",
+        "Gordon CC et al. (author names unverified)",
+        2014,
+        "2012 Anthropometric Survey of U.S. Army Personnel: Methods and Summary Statistics",
+        "NATICK/TR-15/007",
+        "statistics computed from the public data (n = 4082 M, 1986 F)",
+        "coleharlow12/ANSURDataAnalysis@c313806:ANSUR_II_*_Public.csv",
+    ),
+    (
+        "deleva1996",
+        "de Leva P",
+        1996,
+        "Adjustments to Zatsiorsky-Seluyanov's segment inertia parameters",
+        "J Biomech 29(9):1223-1230",
+        "Table 4",
+        "three transcriptions, majority vote",
+    ),
+    (
+        "winter",
+        "Winter DA",
+        0,
+        "Biomechanics and Motor Control of Human Movement (edition unverified)",
+        "Wiley",
+        "Table 4.1, Fig. 4.1",
+        "AnthropometricModel MATLAB class",
+    ),
+    (
+        "norkin_white",
+        "Norkin CC, White DJ",
+        0,
+        "Measurement of Joint Motion: A Guide to Goniometry",
+        "F.A. Davis",
+        "Appendix Table A.1 (AAOS column)",
+        "fadavispt.mhmedical.com",
+    ),
+    (
+        "merck",
+        "Merck Manual",
+        0,
+        "Normal Values for Range of Motion of Joints",
+        "Merck Manual",
+        "table",
+        "pdfcoffee.com / medicospace.com copies",
+    ),
+    (
+        "castori2012",
+        "Castori M (probable; unverified)",
+        2012,
+        "Ehlers-Danlos Syndrome, Hypermobility Type (review)",
+        "Int Sch Res Notices 2012:751768",
+        "Table 8",
+        "",
+    ),
+    (
+        "kurz_lumbar",
+        "Kurz (as quoted; unverified)",
+        0,
+        "(lumbar range of motion)",
+        "yoga-age.com (secondary, low quality)",
+        "-",
+        "",
+    ),
+    (MC, "this project", 2026, "Modelling choice: see the row's note", "-", "-", ""),
+    (
+        "freylaw2012",
+        "Frey-Law LA, Looft JM, Heitsman J",
+        2012,
+        "A three-compartment muscle "
+        "fatigue model accurately predicts joint-specific maximum endurance times for sustained "
+        "isometric tasks",
+        "J Biomech 45(10):1803-1808",
+        "Table 1",
+        "ADITYA-WORK-MAITI/hcmarl-project@5c3e0b7:CONSTANTS_AUDIT.md",
+    ),
+    (
+        "looft2018",
+        "Looft JM, Herkert N, Frey-Law L",
+        2018,
+        "Modification of a "
+        "three-compartment muscle fatigue model to predict peak torque decline during "
+        "intermittent tasks",
+        "J Biomech 77:16-25",
+        "r parameter",
+        "hcmarl CONSTANTS_AUDIT.md",
+    ),
+    (
+        "rakshit2021",
+        "Rakshit R et al.",
+        2021,
+        "(sex- and muscle-specific 3CC parameters; title unverified)",
+        "J Biomech, doi 10.1016/j.jbiomech.2021.110695",
+        "F, R, r",
+        "myosuite MUSCLE_FATIGUE_PARAMS",
+    ),
+    (
+        "freylaw_avin2010",
+        "Frey Law LA, Avin KG",
+        2010,
+        "Endurance time is joint-specific: a modelling and meta-analysis investigation",
+        "Ergonomics 53(1):109-129",
+        "Table 2 (power models)",
+        "hcmarl real_data_calibration.py",
+    ),
+    (
+        "xia_freylaw2008",
+        "Xia T, Frey Law LA",
+        2008,
+        "A theoretical approach for modeling peripheral muscle fatigue and recovery",
+        "J Biomech 41(14):3046-3052",
+        "equations",
+        "Frey-Law 2012 appendix",
+    ),
+    (
+        "ansur2012",
+        "Gordon CC et al. (author names unverified)",
+        2014,
+        "2012 Anthropometric Survey of U.S. Army Personnel",
+        "NATICK/TR-15/007",
+        "percentile definitions",
+        "",
+    ),
+    (
+        "lee1990",
+        "Lee P, Wei S, Zhao J, Badler NI",
+        1990,
+        "Strength Guided Motion",
+        "MS-CIS-90-04",
+        "section 5 (dancer and pianist)",
+        "shared/seed",
+    ),
+    (MC, "this project", 2026, "Modelling choice: see the row's note", "-", "-", ""),
+    (
+        "ansur2012",
+        "Gordon CC et al. (author names unverified)",
+        2014,
+        "2012 Anthropometric Survey of U.S. Army Personnel",
+        "NATICK/TR-15/007",
+        "ratios to stature",
+        "",
+    ),
+    (
+        "deleva1996",
+        "de Leva P",
+        1996,
+        "Adjustments to Zatsiorsky-Seluyanov's segment inertia parameters",
+        "J Biomech 29(9):1223-1230",
+        "Table 4",
+        "",
+    ),
+    (
+        "anderson2007",
+        "Anderson DE, Madigan ML, Nussbaum MA",
+        2007,
+        "Maximum voluntary joint torque as a function of joint angle and angular velocity",
+        "J Biomech 40(14)",
+        "angle conventions",
+        "",
+    ),
+    (
+        "gymnast_rbdl",
+        "Millard M (RBDL)",
+        2016,
+        "Gymnast whole-body torque set",
+        "RBDL muscle addon",
+        "angle conventions",
+        "",
+    ),
+    (
+        "lee1990",
+        "Lee P, Wei S, Zhao J, Badler NI",
+        1990,
+        "Strength Guided Motion",
+        "MS-CIS-90-04",
+        "Figures A1-A11",
+        "shared/seed",
+    ),
+    (MC, "this project", 2026, "Modelling choice: see the row's note", "-", "-", ""),
 ]
 
 
@@ -924,11 +1105,34 @@ def strength_workbook() -> list[SheetData]:
             ],
             [(*r, 50, "lee1990", "Figure 2, right upper limb") for r in fig2],
         ),
-        sources_sheet(SOURCES_STRENGTH),
     ]
 
 
-def sources_sheet(rows) -> SheetData:
+def sources_sheet(sheets: list[SheetData], readme: list[str] = ()) -> SheetData:
+    """The sources sheet of a workbook: the references its rows (and README) name, in registry
+    order."""
+    registry = {}
+    for row in REFERENCES:
+        registry.setdefault(row[0], row)  # the first (fullest) entry of a key wins
+    used = set()
+    for sheet in sheets:
+        if "source" in sheet.headers:
+            k = list(sheet.headers).index("source")
+            used |= {row[k] for row in sheet.rows}
+        # keys cited in a note (e.g. the alternatives to a chosen value) are listed too
+        words = {
+            w
+            for row in sheet.rows
+            for cell in row
+            if isinstance(cell, str)
+            for w in re.findall(r"[a-z_0-9]+", cell)
+        }
+        used |= words & set(registry)
+    used |= {w for line in readme for w in re.findall(r"[a-z_0-9]+", line)} & set(registry)
+    missing = used - set(registry)
+    if missing:
+        raise KeyError(f"source keys without a reference: {sorted(missing)}")
+    rows = [registry[k] for k in registry if k in used]
     return SheetData(
         "sources",
         ["key", "authors", "year", "title", "journal", "table_or_figure", "read_from"],
@@ -1090,72 +1294,6 @@ def anthropometry_workbook() -> list[SheetData]:
         ("elbow", 0, 150, "norkin_white", "AAOS column: flexion 150"),
         ("wrist", -70, 80, "norkin_white", "AAOS column: extension 70, flexion 80"),
     ]
-    sources = [
-        (
-            "ansur2012",
-            "Gordon CC et al. (author names unverified)",
-            2014,
-            "2012 Anthropometric Survey of U.S. Army Personnel: Methods and Summary Statistics",
-            "NATICK/TR-15/007",
-            "statistics computed from the public data (n = 4082 M, 1986 F)",
-            "coleharlow12/ANSURDataAnalysis@c313806:ANSUR_II_*_Public.csv",
-        ),
-        (
-            "deleva1996",
-            "de Leva P",
-            1996,
-            "Adjustments to Zatsiorsky-Seluyanov's segment inertia parameters",
-            "J Biomech 29(9):1223-1230",
-            "Table 4",
-            "three transcriptions, majority vote",
-        ),
-        (
-            "winter",
-            "Winter DA",
-            0,
-            "Biomechanics and Motor Control of Human Movement (edition unverified)",
-            "Wiley",
-            "Table 4.1, Fig. 4.1",
-            "AnthropometricModel MATLAB class",
-        ),
-        (
-            "norkin_white",
-            "Norkin CC, White DJ",
-            0,
-            "Measurement of Joint Motion: A Guide to Goniometry",
-            "F.A. Davis",
-            "Appendix Table A.1 (AAOS column)",
-            "fadavispt.mhmedical.com",
-        ),
-        (
-            "merck",
-            "Merck Manual",
-            0,
-            "Normal Values for Range of Motion of Joints",
-            "Merck Manual",
-            "table",
-            "pdfcoffee.com / medicospace.com copies",
-        ),
-        (
-            "castori2012",
-            "Castori M (probable; unverified)",
-            2012,
-            "Ehlers-Danlos Syndrome, Hypermobility Type (review)",
-            "Int Sch Res Notices 2012:751768",
-            "Table 8",
-            "",
-        ),
-        (
-            "kurz_lumbar",
-            "Kurz (as quoted; unverified)",
-            0,
-            "(lumbar range of motion)",
-            "yoga-age.com (secondary, low quality)",
-            "-",
-            "",
-        ),
-        (MC, "this project", 2026, "Modelling choice: see the row's note", "-", "-", ""),
-    ]
     return [
         SheetData(
             "stature_mass",
@@ -1208,7 +1346,6 @@ def anthropometry_workbook() -> list[SheetData]:
                 ("F", 1.735, 61.9, "deleva1996", "reference subject of Table 4 lengths"),
             ],
         ),
-        sources_sheet(sources),
     ]
 
 
@@ -1275,57 +1412,6 @@ def fatigue_workbook() -> list[SheetData]:
         ("knee", 19.38, -1.88, 0.789),
         ("shoulder", 14.86, -1.83, 0.897),
     ]
-    sources = [
-        (
-            "freylaw2012",
-            "Frey-Law LA, Looft JM, Heitsman J",
-            2012,
-            "A three-compartment muscle "
-            "fatigue model accurately predicts joint-specific maximum endurance times for sustained "
-            "isometric tasks",
-            "J Biomech 45(10):1803-1808",
-            "Table 1",
-            "ADITYA-WORK-MAITI/hcmarl-project@5c3e0b7:CONSTANTS_AUDIT.md",
-        ),
-        (
-            "looft2018",
-            "Looft JM, Herkert N, Frey-Law L",
-            2018,
-            "Modification of a "
-            "three-compartment muscle fatigue model to predict peak torque decline during "
-            "intermittent tasks",
-            "J Biomech 77:16-25",
-            "r parameter",
-            "hcmarl CONSTANTS_AUDIT.md",
-        ),
-        (
-            "rakshit2021",
-            "Rakshit R et al.",
-            2021,
-            "(sex- and muscle-specific 3CC parameters; title unverified)",
-            "J Biomech, doi 10.1016/j.jbiomech.2021.110695",
-            "F, R, r",
-            "myosuite MUSCLE_FATIGUE_PARAMS",
-        ),
-        (
-            "freylaw_avin2010",
-            "Frey Law LA, Avin KG",
-            2010,
-            "Endurance time is joint-specific: a modelling and meta-analysis investigation",
-            "Ergonomics 53(1):109-129",
-            "Table 2 (power models)",
-            "hcmarl real_data_calibration.py",
-        ),
-        (
-            "xia_freylaw2008",
-            "Xia T, Frey Law LA",
-            2008,
-            "A theoretical approach for modeling peripheral muscle fatigue and recovery",
-            "J Biomech 41(14):3046-3052",
-            "equations",
-            "Frey-Law 2012 appendix",
-        ),
-    ]
     return [
         SheetData(
             "three_compartment",
@@ -1337,7 +1423,6 @@ def fatigue_workbook() -> list[SheetData]:
             ["region", "b0_s", "b1_ratio", "r2_ratio", "source", "note"],
             [(*r, "freylaw_avin2010", "ET = b0 * f^b1, f = fraction of MVC") for r in et],
         ),
-        sources_sheet(sources),
     ]
 
 
@@ -1345,7 +1430,7 @@ README_FATIGUE = [
     "fatigue.xlsx: three-compartment (3CC-r) muscle fatigue parameters and endurance-time models",
     "",
     "three_compartment: F and R [1/s] and the rest multiplier r of the model of Xia & Frey-Law "
-    "2008 (dMA/dt = C - F*MA, dMR/dt = -C + R*MF, dMF/dt = F*MA - R*MF; recovery r*R during "
+    "2008 (xia_freylaw2008) (dMA/dt = C - F*MA, dMR/dt = -C + R*MF, dMF/dt = F*MA - R*MF; recovery r*R during "
     "rest, Looft 2018). region is the fatigue_region of strength.xlsx muscle_groups; a row for "
     "the agent's sex is used before an 'any' row; an empty r means 15 (looft2018).",
     "endurance: ET = b0 * f^b1 [s] at a sustained fraction f of MVC (Frey-Law & Avin 2010), for "
@@ -1416,27 +1501,6 @@ def agents_workbook(groups) -> list[SheetData]:
             lumbar_extension=0.9,
         ),
     ]
-    sources = [
-        (
-            "ansur2012",
-            "Gordon CC et al. (author names unverified)",
-            2014,
-            "2012 Anthropometric Survey of U.S. Army Personnel",
-            "NATICK/TR-15/007",
-            "percentile definitions",
-            "",
-        ),
-        (
-            "lee1990",
-            "Lee P, Wei S, Zhao J, Badler NI",
-            1990,
-            "Strength Guided Motion",
-            "MS-CIS-90-04",
-            "section 5 (dancer and pianist)",
-            "shared/seed",
-        ),
-        (MC, "this project", 2026, "Modelling choice: see the row's note", "-", "-", ""),
-    ]
     head = [
         "name",
         "sex",
@@ -1450,7 +1514,7 @@ def agents_workbook(groups) -> list[SheetData]:
         "source",
         "note",
     ]
-    return [SheetData("agents", head, rows), sources_sheet(sources)]
+    return [SheetData("agents", head, rows)]
 
 
 README_AGENTS = [
@@ -1739,54 +1803,6 @@ def figures_workbook() -> list[SheetData]:
             "Figures A9-A11",
         ),
     ]
-    sources = [
-        (
-            "ansur2012",
-            "Gordon CC et al. (author names unverified)",
-            2014,
-            "2012 Anthropometric Survey of U.S. Army Personnel",
-            "NATICK/TR-15/007",
-            "ratios to stature",
-            "",
-        ),
-        (
-            "deleva1996",
-            "de Leva P",
-            1996,
-            "Adjustments to Zatsiorsky-Seluyanov's segment inertia parameters",
-            "J Biomech 29(9):1223-1230",
-            "Table 4",
-            "",
-        ),
-        (
-            "anderson2007",
-            "Anderson DE, Madigan ML, Nussbaum MA",
-            2007,
-            "Maximum voluntary joint torque as a function of joint angle and angular velocity",
-            "J Biomech 40(14)",
-            "angle conventions",
-            "",
-        ),
-        (
-            "gymnast_rbdl",
-            "Millard M (RBDL)",
-            2016,
-            "Gymnast whole-body torque set",
-            "RBDL muscle addon",
-            "angle conventions",
-            "",
-        ),
-        (
-            "lee1990",
-            "Lee P, Wei S, Zhao J, Badler NI",
-            1990,
-            "Strength Guided Motion",
-            "MS-CIS-90-04",
-            "Figures A1-A11",
-            "shared/seed",
-        ),
-        (MC, "this project", 2026, "Modelling choice: see the row's note", "-", "-", ""),
-    ]
     return [
         SheetData(
             "figures", ["figure", "description", "end_effector", "seat", "source", "note"], figures
@@ -1829,7 +1845,6 @@ def figures_workbook() -> list[SheetData]:
             masses,
         ),
         SheetData("points", ["figure", "point", "joint", "landmark", "source", "note"], points),
-        sources_sheet(sources),
     ]
 
 
@@ -1857,13 +1872,17 @@ README_FIGURES = [
 
 def main(out: Path = HERE.parent) -> None:
     strength = strength_workbook()
-    write_workbook(out / "strength.xlsx", strength, README_STRENGTH)
-    write_workbook(out / "anthropometry.xlsx", anthropometry_workbook(), README_ANTHRO)
-    write_workbook(out / "fatigue.xlsx", fatigue_workbook(), README_FATIGUE)
     groups = strength[1].rows
-    write_workbook(out / "agents.xlsx", agents_workbook(groups), README_AGENTS)
-    write_workbook(out / "figures.xlsx", figures_workbook(), README_FIGURES)
-    print(f"wrote 5 workbooks to {out}")
+    books = {
+        "strength.xlsx": (strength, README_STRENGTH),
+        "anthropometry.xlsx": (anthropometry_workbook(), README_ANTHRO),
+        "fatigue.xlsx": (fatigue_workbook(), README_FATIGUE),
+        "agents.xlsx": (agents_workbook(groups), README_AGENTS),
+        "figures.xlsx": (figures_workbook(), README_FIGURES),
+    }
+    for name, (sheets, readme) in books.items():
+        write_workbook(out / name, [*sheets, sources_sheet(sheets, readme)], readme)
+    print(f"wrote {len(books)} workbooks to {out}")
 
 
 if __name__ == "__main__":
