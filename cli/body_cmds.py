@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import re
@@ -17,7 +16,7 @@ from sgm.export import to_mjcf, to_urdf
 from sgm.figure import build_figure, seated_posture
 from sgm.posture import assess_posture
 
-from .params import CliError, data_option, database, finite
+from .params import CliError, data_option, database, finite, to_json
 
 G = 9.81
 
@@ -38,9 +37,9 @@ def parse_load(text: str) -> float:
     return value
 
 
-def parse_figure_posture(text: str, fig, strict: bool) -> np.ndarray:
-    """Degrees by joint or strength-DOF name → q [rad]; angles beyond the range of motion warn
-    (or, with ``strict``, fail)."""
+def parse_figure_posture(text: str, fig, strict: bool) -> tuple[np.ndarray, set[int]]:
+    """Degrees by joint or strength-DOF name → q [rad] and the indices of the joints named;
+    angles beyond the range of motion warn (or, with ``strict``, fail)."""
     degrees: dict[str, float] = {}
     for part in filter(None, (p.strip() for p in text.split(","))):
         key, eq, value = part.partition("=")
@@ -58,6 +57,7 @@ def parse_figure_posture(text: str, fig, strict: bool) -> np.ndarray:
         q = fig.posture(degrees)
     except KeyError as exc:
         raise click.BadParameter(str(exc), param_hint="--posture") from None
+    named = {i for i, j in enumerate(fig.joints) if j.name in degrees or j.strength_dof in degrees}
     lo, hi = fig.body.lower, fig.body.upper
     for i, name in enumerate(fig.dofs):
         if not lo[i] - 1e-12 <= q[i] <= hi[i] + 1e-12:
@@ -68,7 +68,7 @@ def parse_figure_posture(text: str, fig, strict: bool) -> np.ndarray:
             if strict:
                 raise click.BadParameter(msg, param_hint="--posture")
             click.echo(f"warning: {msg}; strength is taken at the limit", err=True)
-    return q
+    return q, named
 
 
 @click.group()
@@ -109,12 +109,11 @@ def torques(spec, figure_name, posture, load_text, seat_height, strict, as_json,
     load = parse_load(load_text)
     db = database(data_dir)
     fig = build_figure(agent_from_spec(spec, db), figure_name)
-    q = parse_figure_posture(posture, fig, strict)
+    q, named = parse_figure_posture(posture, fig, strict)
     if seat_height is not None:
         if fig.seat is None:
             raise CliError(f"--seat-height: figure {fig.name!r} has no seat; use --figure seated")
         fig = fig.with_seat_height(seat_height)
-        named = {i for i in range(len(q)) if q[i] != 0.0}
         seated = seated_posture(fig, seat_height)
         q = np.where([i in named for i in range(len(q))], q, seated)
     if fig.seat is not None and float(fig.seat_gap(q)) < -0.01:
@@ -162,7 +161,7 @@ def torques(spec, figure_name, posture, load_text, seat_height, strict, as_json,
             err=True,
         )
     if as_json:
-        click.echo(json.dumps(out, indent=2))
+        click.echo(to_json(out))
         return
     a = out["agent"]
     click.echo(

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import io
-import json
 import math
 import shutil
 import warnings
@@ -18,7 +17,7 @@ from sass.errors import RangeWarning
 from sass.report import figure2_rows, paper1990_rows, render_table, write_csv
 from sass.schema import WORKBOOKS
 
-from .params import CliError, data_option, database, finite, parse_posture, posture_vector
+from .params import CliError, data_option, database, finite, parse_posture, posture_vector, to_json
 
 
 @click.group()
@@ -79,7 +78,7 @@ def query(spec, dof, direction, posture, velocity, side, as_json, data_dir) -> N
         "agent": agent.describe(),
     }
     if as_json:
-        click.echo(json.dumps(out, indent=2))
+        click.echo(to_json(out))
     else:
         click.echo(
             f"{agent.describe()['name']}: {dof} {direction} tau_max = "

@@ -16,6 +16,7 @@ size.
 
 from __future__ import annotations
 
+import math
 import warnings
 from dataclasses import dataclass, replace
 from statistics import NormalDist
@@ -78,7 +79,7 @@ def percent_capable(required, mean, sd) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         z = (req - mean) / sd
     pc = 100.0 * (1.0 - ndtr(z))
-    return np.where(sd > 0, pc, np.where(req < mean, 100.0, 0.0))
+    return np.where(sd > 0, pc, np.where(req <= mean, 100.0, 0.0))
 
 
 @dataclass(frozen=True, eq=False)
@@ -348,8 +349,8 @@ def make_agent(
             raise AgentSpecError(
                 f"unknown muscle group {key!r}; expected one of {', '.join(names)}"
             )
-        if not v > 0:
-            raise AgentSpecError(f"multiplier {key}={v:g} must be greater than 0")
+        if not (math.isfinite(v) and v > 0):
+            raise AgentSpecError(f"multiplier {key}={v:g}; expected a finite number > 0")
         mult[names.index(key)] = v
     zs = z_score(stature_pct if stature_pct is not None else percentile)
     zf = z_score(strength_pct if strength_pct is not None else percentile)

@@ -242,8 +242,11 @@ class _Builder:
     def __init__(self, tables: dict[str, dict[str, Table]], problems: list[Problem]):
         self.t = tables
         self.problems = problems
+        # names defined by a row with a bad cell elsewhere still count as defined, so one bad
+        # cell does not turn every reference to its row into a second problem
         self.sources = {
-            name: {r["key"] for r in sheets["sources"].rows} for name, sheets in tables.items()
+            name: {r["key"] for r in sheets["sources"].every_row if r.get("key")}
+            for name, sheets in tables.items()
         }
 
     def bad(self, table: Table, i: int, column: str, message: str) -> None:
@@ -266,6 +269,8 @@ class _Builder:
     def group_of(self, table, i, row) -> str | None:
         key = f"{row['dof']}_{row['direction']}"
         if row["dof"] not in self.dofs:
+            if row["dof"] in self.defined_dofs:  # its own row is broken and already reported
+                return None
             self.bad(
                 table,
                 i,
@@ -274,6 +279,8 @@ class _Builder:
             )
             return None
         if key not in self.group_names:
+            if key in self.defined_groups:
+                return None
             known = [g.direction for g in self.groups if g.dof == row["dof"]]
             self.bad(
                 table,
@@ -287,6 +294,10 @@ class _Builder:
 
     def build(self, paths: dict[str, Path]) -> Database:
         S = "strength.xlsx"
+        self.defined_dofs = {r.get("dof") for r in self.t[S]["dofs"].every_row}
+        self.defined_groups = {
+            f"{r.get('dof')}_{r.get('direction')}" for r in self.t[S]["muscle_groups"].every_row
+        }
         dofs, motion = [], {}
         for table, i, r in self.rows(S, "dofs"):
             if r["dof"] in motion:
@@ -298,6 +309,8 @@ class _Builder:
         groups, by_dof = [], defaultdict(list)
         for table, i, r in self.rows(S, "muscle_groups"):
             if r["dof"] not in motion:
+                if r["dof"] in self.defined_dofs:
+                    continue
                 self.bad(
                     table, i, "dof", f"unknown DOF {r['dof']!r}; expected one of {', '.join(dofs)}"
                 )
@@ -373,10 +386,15 @@ class _Builder:
             key = self.group_of(table, i, r)
             if key:
                 age_f[(key, r["sex"], r["age_group"])] = r["factor"]
-        self.size_mean = {
-            r["sex"]: size_moments(r)[0]
-            for _, _, r in self.rows("anthropometry.xlsx", "stature_mass")
-        }
+        A = "anthropometry.xlsx"
+        body = {}
+        for _, _, r in self.rows(A, "stature_mass"):
+            body[r["sex"]] = {k: v for k, v in r.items() if k.startswith(("stature", "mass"))}
+        for sex in SEXES:
+            if sex not in body:
+                t = self.t[A]["stature_mass"]
+                self.problems.append(Problem(t.file, t.sheet, "A1", f"no row for sex {sex!r}"))
+        self.size_mean = {sex: size_moments(b)[0] for sex, b in body.items()}
         resolved = {}
         mg = self.t[S]["muscle_groups"]
         for g in self.groups:
@@ -432,7 +450,7 @@ class _Builder:
                 hand[(key, r["handedness"])] = (r["right"], r["left"])
         passive = defaultdict(list)
         for table, i, r in self.rows(S, "passive"):
-            if r["dof"] not in self.dofs:
+            if r["dof"] not in self.dofs and r["dof"] not in self.defined_dofs:
                 self.bad(table, i, "dof", f"unknown DOF {r['dof']!r}")
                 continue
             need = ("a0",) if r["term"] == "exp" else ("value",)
@@ -443,20 +461,13 @@ class _Builder:
         paper = tuple(r for _, _, r in self.rows(S, "paper1990"))
 
         A = "anthropometry.xlsx"
-        body = {}
-        for _, _, r in self.rows(A, "stature_mass"):
-            body[r["sex"]] = {k: v for k, v in r.items() if k.startswith(("stature", "mass"))}
-        for sex in SEXES:
-            if sex not in body:
-                t = self.t[A]["stature_mass"]
-                self.problems.append(Problem(t.file, t.sheet, "A1", f"no row for sex {sex!r}"))
         lengths = {
             (r["measure"], r["sex"]): r["fraction"] for _, _, r in self.rows(A, "segment_lengths")
         }
         inertia = {(r["segment"], r["sex"]): r for _, _, r in self.rows(A, "segment_inertia")}
         rom = {}
         for table, i, r in self.rows(A, "rom"):
-            if r["dof"] not in self.dofs:
+            if r["dof"] not in self.dofs and r["dof"] not in self.defined_dofs:
                 self.bad(
                     table,
                     i,
@@ -519,7 +530,12 @@ class _Builder:
         for seg, sex in inertia:
             segments[seg].add(sex)
         figures = parse_figures(
-            self.t["figures.xlsx"], self.problems, self.dofs, measures, segments, self.bad
+            self.t["figures.xlsx"],
+            self.problems,
+            (*self.dofs, *(self.defined_dofs - {None})),
+            measures,
+            segments,
+            self.bad,
         )
         counts = {
             "DOFs": len(self.dofs),
@@ -675,6 +691,11 @@ class _Builder:
                 factor, alt_sex = sex_f[g.name], "M"
                 if table is curves:
                     # the ratio is of absolute torques; curves are per unit m·g·h of each sex
+                    if not {"M", "F"} <= set(self.size_mean):
+                        return None, (
+                            f"{g.name}: female strength from sex_factors needs the "
+                            "stature_mass rows of both sexes"
+                        )
                     factor *= self.size_mean["M"] / self.size_mean["F"]
             for a in (age, "any", "18-25"):
                 if (alt_sex, a) in table:
@@ -710,7 +731,7 @@ class _Builder:
         for head in table.extra:
             if head.endswith("_ratio"):
                 name = head[: -len("_ratio")]
-                if name in self.group_names:
+                if name in self.group_names or name in self.defined_groups:
                     mult_cols[head] = name
                     continue
             self.problems.append(
@@ -739,8 +760,8 @@ class _Builder:
                 except (TypeError, ValueError):
                     self.bad(table, i, head, f"{v!r} is not a number; expected a multiplier > 0")
                     continue
-                if not v > 0:
-                    self.bad(table, i, head, f"{v:g} must be greater than 0")
+                if not (math.isfinite(v) and v > 0):
+                    self.bad(table, i, head, f"{v:g}; expected a finite multiplier > 0")
                 mult[g] = v
             if r["name"] in out:
                 self.bad(table, i, "name", f"agent {r['name']!r} is defined twice")

@@ -108,6 +108,14 @@ def parse_figures(tables, problems, dofs, measures, segments, bad) -> dict[str, 
                     "scale",
                     "scale 0 puts the landmark on its reference; expected a non-zero scale",
                 )
+            if r["landmark"] in known:
+                bad(
+                    table,
+                    i,
+                    "landmark",
+                    f"landmark {r['landmark']!r} is defined twice in "
+                    f"figure {name!r}; expected each name once",
+                )
             known.add(r["landmark"])
             f["landmarks"].append((r["landmark"], r["relative_to"], m, r["axis"], r["scale"]))
         joints = {}
@@ -200,6 +208,14 @@ def parse_figures(tables, problems, dofs, measures, segments, bad) -> dict[str, 
                 bad(table, i, "joint", f"unknown joint {r['joint']!r}")
             if r["landmark"] not in known:
                 bad(table, i, "landmark", f"unknown landmark {r['landmark']!r}")
+            if r["point"] in f["points"]:
+                bad(
+                    table,
+                    i,
+                    "point",
+                    f"point {r['point']!r} is defined twice in figure "
+                    f"{name!r}; expected each name once",
+                )
             f["points"][r["point"]] = (r["joint"], r["landmark"])
         ends = tuple(fr["end_effector"].split())
         for e in ends:
@@ -210,6 +226,25 @@ def parse_figures(tables, problems, dofs, measures, segments, bad) -> dict[str, 
             bad(ft_, fi, "seat", f"seat {seat!r} is not a point of {name!r}")
         if not joints:
             bad(ft_, fi, "figure", f"figure {name!r} has no joints")
+        for lm in ("heel", "toe"):  # the base of support, for balance
+            if lm not in known:
+                bad(
+                    ft_,
+                    fi,
+                    "figure",
+                    f"figure {name!r} has no {lm!r} landmark; expected heel "
+                    "and toe, the base of support",
+                )
+        dofs_here = {j.strength_dof for j in joints.values()}
+        if seat and not {"knee", "hip"} <= dofs_here:
+            bad(
+                ft_,
+                fi,
+                "seat",
+                f"figure {name!r} has a seat but no "
+                f"{' and '.join(sorted({'knee', 'hip'} - dofs_here))} joint; a seated figure "
+                "needs both to sit",
+            )
         out[name] = FigureSpec(
             name,
             fr["description"],

@@ -31,6 +31,7 @@ class Table:
     cells: tuple[dict[str, str], ...]
     extra: tuple[str, ...] = field(default=())  # headers outside the schema, kept verbatim
     complete: bool = True  # False when the sheet, a required column or a unit is wrong
+    every_row: tuple[dict[str, Any], ...] = ()  # with the rows left out (bad cells as None)
 
     def problem(self, i: int, column: str, message: str) -> Problem:
         """A problem at row ``i``'s cell of ``column`` (or the row's first cell)."""
@@ -149,7 +150,7 @@ def read_sheet(ws, file: str, schema: Sheet, problems: list[Problem]) -> Table:
             problems.append(Problem(file, schema.name, "A1", f"missing column {want!r}"))
             complete = False
     extra_at = {str(c.value).strip(): j for j, c in enumerate(header) if not _blank(c.value)}
-    out, addrs = [], []
+    out, addrs, every = [], [], []
     for row_no, r in enumerate(rows, start=2):
         if all(_blank(c.value) for c in r):
             continue
@@ -172,10 +173,11 @@ def read_sheet(ws, file: str, schema: Sheet, problems: list[Problem]) -> Table:
             j = extra_at[head]
             values[head] = r[j].value if j < len(r) else None
             cells[head] = f"{get_column_letter(j + 1)}{row_no}"
+        every.append(values)
         if ok:  # a row with a bad cell stays out of the cross-checks; its problem is reported
             out.append(values)
             addrs.append(cells)
-    return Table(file, schema.name, tuple(out), tuple(addrs), tuple(extra), complete)
+    return Table(file, schema.name, tuple(out), tuple(addrs), tuple(extra), complete, tuple(every))
 
 
 def read_workbook(
@@ -208,7 +210,12 @@ def read_workbook(
                     )
                 )
                 continue
-            tables[schema.name] = read_sheet(wb[schema.name], file, schema, problems)
+            try:
+                tables[schema.name] = read_sheet(wb[schema.name], file, schema, problems)
+            except Exception as exc:  # sheets are parsed lazily: a corrupt one fails here
+                problems.append(
+                    Problem(file, schema.name, "", f"the sheet cannot be read ({exc})")
+                )
         return tables
     finally:
         wb.close()

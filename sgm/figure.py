@@ -17,7 +17,7 @@ from sass.figure import Joint, size_figure
 
 from .body import Body
 from .errors import SgmError
-from .kinematics import point_position
+from .kinematics import forward_kinematics, point_position
 
 
 @dataclass(frozen=True, eq=False)
@@ -42,6 +42,8 @@ class Figure:
 
     def seat_gap(self, q) -> np.ndarray:
         """Height of the seat point above the seat surface [m] (< 0: pressed into it)."""
+        if self.seat is None:
+            raise SgmError(f"figure {self.name!r} has no seat; expected a seated figure")
         return point_position(self.body, q, self.seat)[..., 2] - self.seat_height_m
 
     @property
@@ -115,9 +117,24 @@ def build_figure(agent: Agent, name: str = "sagittal") -> Figure:
     )
     if fig.seat is not None:
         # a standard chair: thigh level with the knee (knee 90°, shank upright)
-        lm = fig.landmarks
-        fig = fig.with_seat_height(lm["knee"][..., 2] - (lm["hip"][..., 2] - lm["seat"][..., 2]))
+        knee_z, hip_z, seat_z, _ = _seat_geometry(fig)
+        fig = fig.with_seat_height(knee_z - (hip_z - seat_z))
     return fig
+
+
+def _seat_geometry(fig: Figure):
+    """Zero-posture heights [m] of the knee and hip joints and of the seat point, and the index
+    of the knee joint; the figure's validation guarantees both joints exist."""
+    if fig.seat is None:
+        raise SgmError(f"figure {fig.name!r} has no seat; expected a seated figure")
+    i_knee, i_hip = (
+        next(i for i, j in enumerate(fig.joints) if j.strength_dof == dof)
+        for dof in ("knee", "hip")
+    )
+    zero = np.zeros(len(fig.joints))
+    joints = forward_kinematics(fig.body, zero).p
+    seat = point_position(fig.body, zero, fig.seat)
+    return joints[..., i_knee, 2], joints[..., i_hip, 2], seat[..., 2], i_knee
 
 
 def seated_posture(fig: Figure, seat_height_m) -> np.ndarray:
@@ -132,20 +149,22 @@ def seated_posture(fig: Figure, seat_height_m) -> np.ndarray:
     SgmError
         If the figure has no seat, or the height is out of reach within the knee's range.
     """
-    if fig.seat is None:
-        raise SgmError(f"figure {fig.name!r} has no seat; expected a seated figure")
-    lm = fig.landmarks
-    knee_z, hip_z = lm["knee"][..., 2], lm["hip"][..., 2]
-    drop = hip_z - lm["seat"][..., 2]
+    knee_z, hip_z, seat_z, i_knee = _seat_geometry(fig)
+    drop = hip_z - seat_z
     thigh = hip_z - knee_z
-    i_knee = next(i for i, j in enumerate(fig.joints) if j.strength_dof == "knee")
     lo, hi = fig.body.lower[i_knee], fig.body.upper[i_knee]
-    reach = (knee_z + thigh * np.cos(hi) - drop, knee_z + thigh * np.cos(lo) - drop)
-    h = np.asarray(seat_height_m, dtype=float)
-    if np.any(h < reach[0] - 1e-12) or np.any(h > reach[1] + 1e-12):
+    cos_max = 1.0 if lo <= 0.0 <= hi else max(np.cos(lo), np.cos(hi))
+    cos_min = min(np.cos(lo), np.cos(hi))
+    low, high = knee_z + thigh * cos_min - drop, knee_z + thigh * cos_max - drop
+    h = np.broadcast_to(np.asarray(seat_height_m, dtype=float), np.shape(low))
+    bad = (h < low - 1e-12) | (h > high + 1e-12)
+    if np.any(bad):
+        k = np.unravel_index(np.argmax(bad), bad.shape) if bad.shape else ()
+        who = f"member {k} " if bad.shape else ""
         raise SgmError(
-            f"seat height {np.ravel(h)[0]:.3f} m is out of reach: with feet flat this agent "
-            f"sits between {np.min(reach[0]):.3f} and {np.max(reach[1]):.3f} m"
+            f"seat height {float(h[k]):.3f} m is out of reach: with feet flat this agent "
+            f"{who}sits between {float(np.asarray(low)[k]):.3f} and "
+            f"{float(np.asarray(high)[k]):.3f} m"
         )
     knee = np.arccos(np.clip((h - knee_z + drop) / thigh, -1.0, 1.0))
     q = np.zeros((*knee.shape, len(fig.joints)))

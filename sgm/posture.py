@@ -127,7 +127,8 @@ def required_torques(fig: Figure, q: np.ndarray, load_N=0.0, seat_force_N=0.0) -
 
 
 def seat_force(fig: Figure, q: np.ndarray, load_N=0.0) -> np.ndarray:
-    """The upward seat force [N] that best relieves the joints, between 0 and body weight.
+    """The upward seat force [N] that best relieves the joints, between 0 and the weight of
+    body and load.
 
     Feet and seat together make the seated figure statically indeterminate; while the seat
     point touches the seat surface (within 1 mm) we take the seat force that minimises
@@ -138,7 +139,8 @@ def seat_force(fig: Figure, q: np.ndarray, load_N=0.0) -> np.ndarray:
     a = tau0 - required_torques(fig, q, load_N, 1.0)  # τ(F) = τ0 − F·a
     w = 1.0 / np.maximum(joint_strength(fig, q, tau0).tau_max, 1e-6) ** 2
     f = np.sum(w * tau0 * a, -1) / np.maximum(np.sum(w * a * a, -1), 1e-12)
-    weight = 9.81 * (fig.body.mass.sum(-1) + fig.body.base_mass)
+    # the feet must still push down, not pull: at most body weight plus the load
+    weight = 9.81 * (fig.body.mass.sum(-1) + fig.body.base_mass) + np.asarray(load_N)
     touching = fig.seat_gap(q) <= 1e-3
     return np.where(touching, np.clip(f, 0.0, weight), 0.0)
 
@@ -150,11 +152,13 @@ def assess_posture(fig: Figure, q, load_N: float | np.ndarray = 0.0) -> PostureA
     """
     q = np.asarray(q, dtype=float)
     load = np.asarray(load_N, dtype=float)
-    seat = seat_force(fig, q, load) if fig.seat is not None else np.zeros(load.shape)
+    batch = np.broadcast_shapes(q.shape[:-1], fig.body.batch_shape, load.shape)
+    seat = seat_force(fig, q, load) if fig.seat is not None else np.zeros(batch)
     tau = required_torques(fig, q, load, seat)
     tau_max, mean, sd, names, clamped = joint_strength(fig, q, tau)
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore"):
         ratio = np.where(tau_max > 0, np.abs(tau) / tau_max, np.inf)
+    ratio = np.where(tau == 0, 0.0, ratio)  # nothing required: no strain even without strength
     hand = np.mean([point_position(fig.body, q, e) for e in fig.end_effectors], axis=0)
     bal = balance(fig.body, q, (fig.support_x[..., 0], fig.support_x[..., 1]))
     return PostureAssessment(

@@ -185,3 +185,54 @@ def test_clamped_strength_is_reported():
     out = json.loads(r.stdout)
     assert out["clamped"]["wrist"] is True and out["clamped"]["knee"] is False
     assert "warning: strength of" in r.stderr and "wrist" in r.stderr
+
+
+def test_seat_carries_at_most_body_and_load_and_explicit_zero_angles_stay():
+    heavy = json.loads(
+        run(
+            "body",
+            "torques",
+            "--agent",
+            "M50",
+            "--figure",
+            "seated",
+            "--seat-height",
+            "0.3",
+            "--load",
+            "300N",
+            "--json",
+        ).stdout
+    )
+    assert 85.5 * 9.81 < heavy["seat_force_N"] <= 85.5 * 9.81 + 300 + 1e-6
+    straight = json.loads(
+        run(
+            "body",
+            "torques",
+            "--agent",
+            "M50",
+            "--figure",
+            "seated",
+            "--seat-height",
+            "0.45",
+            "--posture",
+            "knee=0",
+            "--json",
+        ).stdout
+    )
+    assert straight["seat_force_N"] == 0.0  # knee=0 is kept: standing, off the seat
+
+
+def test_json_has_no_infinity():
+    """Strict JSON: an infinite ratio (no strength left) is null."""
+    r = run(
+        "body",
+        "torques",
+        "--agent",
+        "male:50,fatigue=1",
+        "--posture",
+        "shoulder=90",
+        "--load",
+        "10N",
+        "--json",
+    )
+    assert "Infinity" not in r.stdout and json.loads(r.stdout)["ratio"]["shoulder"] is None

@@ -314,3 +314,29 @@ def test_sex_factor_on_a_curve_keeps_the_absolute_ratio(data_copy):
     f = agent_from_spec("F50", db).strength("elbow", "flexion", q)
     m = agent_from_spec("M50", db).strength("elbow", "flexion", q)
     assert float(f.mean / m.mean) == pytest.approx(round(35.4 / 69.5, 4), rel=1e-9)
+
+
+def test_a_broken_key_row_does_not_cascade(data_copy):
+    """A bad cosmetic cell in a sources or dofs row is one problem, not one per reference."""
+    edit(data_copy, "strength.xlsx", "sources", {"B2": None})
+    edit(data_copy, "strength.xlsx", "dofs", {"B2": None})
+    assert problems(data_copy) == [
+        "strength.xlsx!dofs!B2: empty cell; expected text",
+        "strength.xlsx!sources!B2: empty cell; expected text",
+    ]
+
+
+def test_infinite_multiplier_refused(data_copy):
+    edit(data_copy, "agents.xlsx", "agents", {"I2": "inf"})
+    assert "agents.xlsx!agents!I2: inf; expected a finite multiplier > 0" in problems(data_copy)
+
+
+def test_figure_names_checked(data_copy):
+    """A landmark defined twice, or a figure without heel and toe, is refused."""
+    row = find_row(data_copy, "figures.xlsx", "landmarks", figure="sagittal", landmark="xyph")
+    edit(data_copy, "figures.xlsx", "landmarks", {f"B{row}": "knee"})
+    found = problems(data_copy)
+    assert (
+        f"figures.xlsx!landmarks!B{row}: landmark 'knee' is defined twice in figure "
+        "'sagittal'; expected each name once" in found
+    )
