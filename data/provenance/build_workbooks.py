@@ -350,7 +350,6 @@ REFERENCES = [
         "-",
         "",
     ),
-    (MC, "this project", 2026, "Modelling choice: see the row's note", "-", "-", ""),
     (
         "freylaw2012",
         "Frey-Law LA, Looft JM, Heitsman J",
@@ -400,71 +399,6 @@ REFERENCES = [
         "equations",
         "Frey-Law 2012 appendix",
     ),
-    (
-        "ansur2012",
-        "Gordon CC et al. (author names unverified)",
-        2014,
-        "2012 Anthropometric Survey of U.S. Army Personnel",
-        "NATICK/TR-15/007",
-        "percentile definitions",
-        "",
-    ),
-    (
-        "lee1990",
-        "Lee P, Wei S, Zhao J, Badler NI",
-        1990,
-        "Strength Guided Motion",
-        "MS-CIS-90-04",
-        "section 5 (dancer and pianist)",
-        "shared/seed",
-    ),
-    (MC, "this project", 2026, "Modelling choice: see the row's note", "-", "-", ""),
-    (
-        "ansur2012",
-        "Gordon CC et al. (author names unverified)",
-        2014,
-        "2012 Anthropometric Survey of U.S. Army Personnel",
-        "NATICK/TR-15/007",
-        "ratios to stature",
-        "",
-    ),
-    (
-        "deleva1996",
-        "de Leva P",
-        1996,
-        "Adjustments to Zatsiorsky-Seluyanov's segment inertia parameters",
-        "J Biomech 29(9):1223-1230",
-        "Table 4",
-        "",
-    ),
-    (
-        "anderson2007",
-        "Anderson DE, Madigan ML, Nussbaum MA",
-        2007,
-        "Maximum voluntary joint torque as a function of joint angle and angular velocity",
-        "J Biomech 40(14)",
-        "angle conventions",
-        "",
-    ),
-    (
-        "gymnast_rbdl",
-        "Millard M (RBDL)",
-        2016,
-        "Gymnast whole-body torque set",
-        "RBDL muscle addon",
-        "angle conventions",
-        "",
-    ),
-    (
-        "lee1990",
-        "Lee P, Wei S, Zhao J, Badler NI",
-        1990,
-        "Strength Guided Motion",
-        "MS-CIS-90-04",
-        "Figures A1-A11",
-        "shared/seed",
-    ),
-    (MC, "this project", 2026, "Modelling choice: see the row's note", "-", "-", ""),
 ]
 
 
@@ -1111,9 +1045,9 @@ def strength_workbook() -> list[SheetData]:
 def sources_sheet(sheets: list[SheetData], readme: list[str] = ()) -> SheetData:
     """The sources sheet of a workbook: the references its rows (and README) name, in registry
     order."""
-    registry = {}
-    for row in REFERENCES:
-        registry.setdefault(row[0], row)  # the first (fullest) entry of a key wins
+    registry = {row[0]: row for row in REFERENCES}
+    if len(registry) != len(REFERENCES):
+        raise ValueError("a source key is listed twice in REFERENCES")
     used = set()
     for sheet in sheets:
         if "source" in sheet.headers:
