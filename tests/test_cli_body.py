@@ -15,21 +15,16 @@ def run(*args):
     return CliRunner().invoke(main, list(args), catch_exceptions=False)
 
 
-def torques(agent, *extra):
-    r = run(
-        "body",
-        "torques",
-        "--agent",
-        agent,
-        "--posture",
-        "shoulder=90",
-        "--load",
-        "45N",
-        "--json",
-        *extra,
-    )
+def body_json(*args):
+    """``sgm body torques ... --json`` parsed; the command must succeed."""
+    r = run("body", "torques", *args, "--json")
     assert r.exit_code == 0, r.output
     return json.loads(r.stdout)
+
+
+def torques(agent, *extra):
+    """The done-criterion task (shoulder 90°, 45 N) for one agent."""
+    return body_json("--agent", agent, "--posture", "shoulder=90", "--load", "45N", *extra)
 
 
 def test_shoulder_carries_the_largest_ratio_and_f05_is_less_capable():
@@ -163,18 +158,7 @@ def test_two_hands_worst_ratio_is_the_weaker_side():
 
 def test_seat_lift_off_when_standing():
     """A standing (or leaning) seated figure has left the seat: the seat carries nothing."""
-    r = run(
-        "body",
-        "torques",
-        "--agent",
-        "M50",
-        "--figure",
-        "seated",
-        "--posture",
-        "ankle=10",
-        "--json",
-    )
-    out = json.loads(r.stdout)
+    out = body_json("--agent", "M50", "--figure", "seated", "--posture", "ankle=10")
     assert out["seat_force_N"] == 0.0
     assert out["seat_height_m"] == pytest.approx(0.428, abs=0.01)  # knee height − seat drop
 
@@ -188,37 +172,10 @@ def test_clamped_strength_is_reported():
 
 
 def test_seat_carries_at_most_body_and_load_and_explicit_zero_angles_stay():
-    heavy = json.loads(
-        run(
-            "body",
-            "torques",
-            "--agent",
-            "M50",
-            "--figure",
-            "seated",
-            "--seat-height",
-            "0.3",
-            "--load",
-            "300N",
-            "--json",
-        ).stdout
-    )
+    seated = ("--agent", "M50", "--figure", "seated")
+    heavy = body_json(*seated, "--seat-height", "0.3", "--load", "300N")
     assert 85.5 * 9.81 < heavy["seat_force_N"] <= 85.5 * 9.81 + 300 + 1e-6
-    straight = json.loads(
-        run(
-            "body",
-            "torques",
-            "--agent",
-            "M50",
-            "--figure",
-            "seated",
-            "--seat-height",
-            "0.45",
-            "--posture",
-            "knee=0",
-            "--json",
-        ).stdout
-    )
+    straight = body_json(*seated, "--seat-height", "0.45", "--posture", "knee=0")
     assert straight["seat_force_N"] == 0.0  # knee=0 is kept: standing, off the seat
 
 
