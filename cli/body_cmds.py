@@ -128,7 +128,7 @@ def torques(spec, figure_name, posture, load_text, seat_height, strict, as_json,
         dict(
             dof=d,
             tau=float(r.tau[i]),
-            group=r.group[i],
+            group=str(r.group_names[i]),
             tau_max=float(r.tau_max[i]),
             ratio=float(r.ratio[i]),
             pc=float(r.percent_capable[i]),
@@ -147,19 +147,13 @@ def torques(spec, figure_name, posture, load_text, seat_height, strict, as_json,
         "com_m": [round(float(v), 5) for v in r.com],
         "worst_ratio": {d: round(float(v), 5) for d, v in r.worst_ratio().items()},
         "clamped": {d: bool(r.clamped[i]) for i, d in enumerate(r.dofs)},
+        "extrapolated": {d: bool(r.extrapolated[i]) for i, d in enumerate(r.dofs)},
         "balanced": bool(r.balanced),
         "agent": fig.agent.describe(),
     }
     if fig.seat is not None:
         out["seat_force_N"] = round(float(r.seat_force_N), 3)
         out["seat_height_m"] = round(float(fig.seat_height_m), 4)
-    edge = [d for d, c in out["clamped"].items() if c]
-    if edge:
-        click.echo(
-            f"warning: strength of {', '.join(edge)} taken at the edge of its table (an "
-            "angle lies outside the published range)",
-            err=True,
-        )
     if as_json:
         click.echo(to_json(out))
         return

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, replace
+from functools import cached_property
+from typing import NamedTuple
 
 import numpy as np
 
@@ -18,6 +20,21 @@ from sass.figure import Joint, size_figure
 from .body import Body
 from .errors import SgmError
 from .kinematics import forward_kinematics, point_position
+
+
+class JointStrengths(NamedTuple):
+    """Strength of both muscle groups of every joint, arrays (..., n_joints, 2).
+
+    Column 0 is the group that produces negative torque, column 1 the group that produces
+    positive torque (``Figure.groups`` names them). Values already count the limbs a joint
+    stands for.
+    """
+
+    tau_max: np.ndarray  # the agent's τmax [N·m]
+    mean: np.ndarray  # population mean of the agent's sex and age [N·m]
+    sd: np.ndarray  # population SD [N·m]
+    extrapolated: np.ndarray  # an angle lay outside the angles the source measured
+    outside_rom: np.ndarray  # the joint's own angle lay outside its range of motion
 
 
 @dataclass(frozen=True, eq=False)
@@ -49,6 +66,56 @@ class Figure:
     @property
     def dofs(self) -> tuple[str, ...]:
         return self.body.names
+
+    @cached_property
+    def group_index(self) -> np.ndarray:
+        """Database index of the (negative, positive) muscle group of each joint, (n, 2)."""
+        db = self.agent.db
+        out = np.zeros((len(self.joints), 2), dtype=int)
+        for i, j in enumerate(self.joints):
+            for col, positive in enumerate((False, True)):
+                g = next(g for g in db.groups if g.dof == j.strength_dof and (g.sign > 0) == positive)
+                out[i, col] = db.group_index(g)
+        return out
+
+    @property
+    def groups(self) -> np.ndarray:
+        """Names of the (negative, positive) muscle group of each joint, (n, 2)."""
+        names = np.array([g.name for g in self.agent.db.groups])
+        return names[self.group_index]
+
+    def strength(self, q, qdot=None) -> JointStrengths:
+        """Strength of both muscle groups of every joint at posture ``q`` [rad], (..., n, 2).
+
+        Each joint's groups are evaluated from its own side of the body (handedness), at the
+        neighbouring angles of that side, and multiplied by the number of limbs the joint
+        stands for. ``qdot`` [rad/s] (figure-joint order) selects the dynamic strength.
+        """
+        agent, db = self.agent, self.agent.db
+        q = np.asarray(q, dtype=float)
+        sides = {("right" if j.side == "none" else j.side) for j in self.joints}
+        q_side = {s: self.strength_q(q, s) for s in sides}
+        qd_side = {s: None if qdot is None else self.strength_q(qdot, s) for s in sides}
+        names = JointStrengths._fields
+        fields: list[list[np.ndarray]] = [[] for _ in names]
+        for i, j in enumerate(self.joints):
+            side = "right" if j.side == "none" else j.side
+            per_col = []
+            for gi in self.group_index[i]:
+                g = db.groups[gi]
+                per_col.append(
+                    agent.strength(
+                        g.dof, g.direction, q_side[side], qd_side[side], side=side, warn=False
+                    )
+                )
+            for f, name in zip(fields, names, strict=True):
+                pair = np.stack(np.broadcast_arrays(*(getattr(s_, name) for s_ in per_col)), -1)
+                f.append(pair * j.limbs if pair.dtype != bool else pair)
+        return JointStrengths(*(np.stack(f, -2) for f in fields))
+
+    def tau_max(self, q, qdot=None) -> np.ndarray:
+        """τmax [N·m] of both muscle groups of every joint, (..., n, 2); see :meth:`strength`."""
+        return self.strength(q, qdot).tau_max
 
     def posture(self, degrees: Mapping[str, float]) -> np.ndarray:
         """Joint angles [rad] from degrees by joint name or by strength DOF name.

@@ -17,7 +17,7 @@ from sgm.kinematics import (
     forward_kinematics,
 )
 
-__all__ = ["IKResult", "solve_ik"]
+__all__ = ["IKResult", "dls_step", "solve_ik"]
 
 # A member that has not improved its best error by _PROGRESS_M in _PATIENCE iterations is
 # stuck (target out of reach, or a limit-induced local minimum) and stops early.
@@ -51,12 +51,29 @@ class IKResult:
     converged: np.ndarray
 
 
-def _dls_step(
-    jac: np.ndarray, weight: np.ndarray, error: np.ndarray, damping: np.ndarray
-) -> np.ndarray:
-    """Weighted damped least squares: ``W J^T (J W J^T + damping^2 I)^-1 error``."""
+def dls_step(jac: ArrayLike, weight: ArrayLike, error: ArrayLike, damping: ArrayLike) -> np.ndarray:
+    """Joint increment of weighted damped least squares, ``W Jᵀ (J W Jᵀ + λ² I)⁻¹ e``.
+
+    Parameters
+    ----------
+    jac : array_like, shape (..., m, n)
+        Task Jacobian (m = 3 for a point [m/rad]).
+    weight : array_like, shape (..., n)
+        Non-negative joint weights; 0 freezes a joint.
+    error : array_like, shape (..., m)
+        Task-space displacement wanted [m].
+    damping : array_like, shape (...)
+        λ [m]; > 0 keeps the step bounded near singular postures.
+
+    Returns
+    -------
+    ndarray, shape (..., n)
+        dq [rad].
+    """
+    jac, weight, error = (np.asarray(a, dtype=float) for a in (jac, weight, error))
+    damping = np.asarray(damping, dtype=float)
     wjt = weight[..., :, None] * np.swapaxes(jac, -1, -2)
-    regular = jac @ wjt + (damping**2)[..., None, None] * np.eye(3)
+    regular = jac @ wjt + (damping**2)[..., None, None] * np.eye(jac.shape[-2])
     return (wjt @ np.linalg.solve(regular, error[..., None]))[..., 0]
 
 
@@ -78,11 +95,11 @@ def _descend(body, q, target, link, offset, w, damping, max_iter, tol, max_step)
             break
         iterations = iterations + running
         step = (target - x) * np.minimum(1.0, max_step / np.maximum(err, 1e-300))[..., None]
-        dq = _dls_step(jac, w, step, lam)
+        dq = dls_step(jac, w, step, lam)
         # Joints pinned on a limit would only waste the step: re-solve without them.
         blocked = ((q <= body.lower) & (dq < 0)) | ((q >= body.upper) & (dq > 0))
         if blocked.any():
-            dq = _dls_step(jac, np.where(blocked, 0.0, w), step, lam)
+            dq = dls_step(jac, np.where(blocked, 0.0, w), step, lam)
         q_try = np.clip(q + dq, body.lower, body.upper)
         x_try, jac_try, err_try = evaluate(q_try)
         # Levenberg-Marquardt control: keep only improving steps, damp harder after a

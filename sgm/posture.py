@@ -16,7 +16,7 @@ import numpy as np
 
 from sass.agent import percent_capable
 
-from .dynamics import inverse_dynamics
+from .dynamics import GRAVITY, inverse_dynamics
 from .figure import Figure
 from .kinematics import balance, point_position
 
@@ -34,7 +34,8 @@ class PostureAssessment:
     tau
         Required joint torque [N·m], in each DOF's sign convention.
     group
-        The resisting muscle group of each joint (for the first batch member).
+        Database index of the resisting muscle group of each joint, (..., n);
+        :attr:`group_names` gives the names.
     tau_max
         τmax of that group [N·m]. ratio = |tau| / tau_max [-].
     percent_capable
@@ -46,16 +47,19 @@ class PostureAssessment:
         of the COM inside the feet [m].
     seat_force_N
         Vertical force the seat carries [N] (0 when there is no seat or after lift-off).
-    clamped
-        True where an angle lay outside the joint's strength table (or neighbour table) and
-        the strength was taken at the table's edge.
+    extrapolated
+        True where an angle (own or neighbour) lay outside the angles the strength source
+        measured, so τmax was extrapolated (docs/sass.md).
+    outside_rom
+        True where the joint's angle lay outside its range of motion (a posture error).
     """
 
     figure: str
     dofs: tuple[str, ...]
     strength_dofs: tuple[str, ...]
     tau: np.ndarray
-    group: tuple[str, ...]
+    group: np.ndarray
+    group_names_db: tuple[str, ...]
     tau_max: np.ndarray
     ratio: np.ndarray
     percent_capable: np.ndarray
@@ -64,7 +68,18 @@ class PostureAssessment:
     balanced: np.ndarray
     margin_m: np.ndarray
     seat_force_N: np.ndarray
-    clamped: np.ndarray
+    extrapolated: np.ndarray
+    outside_rom: np.ndarray
+
+    @property
+    def group_names(self) -> np.ndarray:
+        """Names of the resisting muscle groups, (..., n)."""
+        return np.array(self.group_names_db)[self.group]
+
+    @property
+    def clamped(self) -> np.ndarray:
+        """``extrapolated | outside_rom``."""
+        return self.extrapolated | self.outside_rom
 
     def worst_ratio(self) -> dict[str, np.ndarray]:
         """Per strength DOF, the worse of its joints' ratios (the two arms of a two-handed
@@ -77,53 +92,54 @@ class PostureAssessment:
 
 
 class JointStrength(NamedTuple):
-    """Per joint (..., n): τmax, population mean and SD [N·m] of the resisting group, its
-    name, and whether a strength table was clamped."""
+    """Per joint (..., n): τmax, population mean and SD [N·m] of the group resisting the
+    required torque, that group's index in the database, and whether its value was
+    extrapolated or its angle lay outside the range of motion."""
 
     tau_max: np.ndarray
     mean: np.ndarray
     sd: np.ndarray
     group: np.ndarray
-    clamped: np.ndarray
+    extrapolated: np.ndarray
+    outside_rom: np.ndarray
 
 
-def joint_strength(fig: Figure, q: np.ndarray, tau: np.ndarray) -> JointStrength:
+def resisting(both: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """Pick, per joint, the column of a (..., n, 2) array that belongs to the muscle group
+    producing ``tau`` (column 1 for τ ≥ 0, column 0 for τ < 0)."""
+    tau = np.asarray(tau)
+    both = np.broadcast_to(both, (*np.broadcast_shapes(both.shape[:-1], tau.shape), 2))
+    return np.where(tau >= 0, both[..., 1], both[..., 0])
+
+
+def joint_strength(fig: Figure, q: np.ndarray, tau: np.ndarray, qdot=None) -> JointStrength:
     """Strength of the group resisting ``tau`` (chosen by its sign) at each joint."""
-    agent, db = fig.agent, fig.agent.db
-    q_side = {side: fig.strength_q(q, side) for side in ("right", "left")}
-    out_max, out_mean, out_sd, names, clamped = [], [], [], [], []
-    for i, j in enumerate(fig.joints):
-        side = j.side if j.side != "none" else "right"
-        pos = next(g for g in db.groups if g.dof == j.strength_dof and g.sign > 0)
-        neg = next(g for g in db.groups if g.dof == j.strength_dof and g.sign < 0)
-        sp = agent.strength(pos.dof, pos.direction, q_side[side], side=side, warn=False)
-        sn = agent.strength(neg.dof, neg.direction, q_side[side], side=side, warn=False)
-        use_pos = tau[..., i] >= 0
-        out_max.append(j.limbs * np.where(use_pos, sp.tau_max, sn.tau_max))
-        out_mean.append(j.limbs * np.where(use_pos, sp.mean, sn.mean))
-        out_sd.append(j.limbs * np.where(use_pos, sp.sd, sn.sd))
-        names.append(np.where(use_pos, pos.name, neg.name))
-        clamped.append(np.where(use_pos, sp.clamped, sn.clamped))
+    s = fig.strength(q, qdot)
     return JointStrength(
-        np.stack(out_max, -1),
-        np.stack(out_mean, -1),
-        np.stack(out_sd, -1),
-        np.stack(names, -1),
-        np.stack(clamped, -1),
+        *(resisting(a, tau) for a in (s.tau_max, s.mean, s.sd)),
+        resisting(fig.group_index, tau),
+        *(resisting(a, tau) for a in (s.extrapolated, s.outside_rom)),
     )
 
 
-def required_torques(fig: Figure, q: np.ndarray, load_N=0.0, seat_force_N=0.0) -> np.ndarray:
-    """``g(q) − Σ Jᵀ F`` [N·m] for a weight ``load_N`` shared by the end effectors and an
-    upward seat force at the seat point."""
+def required_torques(
+    fig: Figure, q: np.ndarray, load_N=0.0, seat_force_N=0.0, qdot=None, qddot=None
+) -> np.ndarray:
+    """Actuator torques [N·m]: ``M q̈ + C q̇ + g(q) − Σ Jᵀ F`` for a weight ``load_N`` [N]
+    shared by the end effectors and an upward seat force [N] at the seat point.
+
+    With ``qdot`` and ``qddot`` [rad/s, rad/s²] omitted (zero) this is the static torque.
+    """
     body = fig.body
     q = np.asarray(q, dtype=float)
     zero = np.zeros(np.broadcast_shapes(q.shape, (*body.batch_shape, body.n_dof)))
+    qdot = zero if qdot is None else qdot
+    qddot = zero if qddot is None else qddot
     share = np.asarray(load_N, dtype=float) / len(fig.end_effectors)
     f_ext = [(e, -share[..., None] * UP) for e in fig.end_effectors]
     if fig.seat is not None:
         f_ext.append((fig.seat, np.asarray(seat_force_N, dtype=float)[..., None] * UP))
-    return inverse_dynamics(body, q, zero, zero, f_ext=f_ext)
+    return inverse_dynamics(body, q, qdot, qddot, f_ext=f_ext)
 
 
 def seat_force(fig: Figure, q: np.ndarray, load_N=0.0) -> np.ndarray:
@@ -137,10 +153,10 @@ def seat_force(fig: Figure, q: np.ndarray, load_N=0.0) -> np.ndarray:
     """
     tau0 = required_torques(fig, q, load_N, 0.0)
     a = tau0 - required_torques(fig, q, load_N, 1.0)  # τ(F) = τ0 − F·a
-    w = 1.0 / np.maximum(joint_strength(fig, q, tau0).tau_max, 1e-6) ** 2
+    w = 1.0 / np.maximum(resisting(fig.tau_max(q), tau0), 1e-6) ** 2
     f = np.sum(w * tau0 * a, -1) / np.maximum(np.sum(w * a * a, -1), 1e-12)
     # the feet must still push down, not pull: at most body weight plus the load
-    weight = 9.81 * (fig.body.mass.sum(-1) + fig.body.base_mass) + np.asarray(load_N)
+    weight = -GRAVITY[2] * (fig.body.mass.sum(-1) + fig.body.base_mass) + np.asarray(load_N)
     touching = fig.seat_gap(q) <= 1e-3
     return np.where(touching, np.clip(f, 0.0, weight), 0.0)
 
@@ -155,7 +171,7 @@ def assess_posture(fig: Figure, q, load_N: float | np.ndarray = 0.0) -> PostureA
     batch = np.broadcast_shapes(q.shape[:-1], fig.body.batch_shape, load.shape)
     seat = seat_force(fig, q, load) if fig.seat is not None else np.zeros(batch)
     tau = required_torques(fig, q, load, seat)
-    tau_max, mean, sd, names, clamped = joint_strength(fig, q, tau)
+    tau_max, mean, sd, group, extrapolated, outside_rom = joint_strength(fig, q, tau)
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = np.where(tau_max > 0, np.abs(tau) / tau_max, np.inf)
     ratio = np.where(tau == 0, 0.0, ratio)  # nothing required: no strain even without strength
@@ -165,7 +181,8 @@ def assess_posture(fig: Figure, q, load_N: float | np.ndarray = 0.0) -> PostureA
         figure=fig.name,
         dofs=fig.dofs,
         tau=tau,
-        group=tuple(str(g) for g in np.asarray(names).reshape(-1, len(fig.dofs))[0]),
+        group=group,
+        group_names_db=tuple(g.name for g in fig.agent.db.groups),
         strength_dofs=tuple(j.strength_dof for j in fig.joints),
         tau_max=tau_max,
         ratio=ratio,
@@ -175,5 +192,6 @@ def assess_posture(fig: Figure, q, load_N: float | np.ndarray = 0.0) -> PostureA
         balanced=bal.balanced | (seat > 0),
         margin_m=bal.margin_m,
         seat_force_N=seat,
-        clamped=clamped,
+        extrapolated=extrapolated,
+        outside_rom=outside_rom,
     )

@@ -163,12 +163,15 @@ def test_seat_lift_off_when_standing():
     assert out["seat_height_m"] == pytest.approx(0.428, abs=0.01)  # knee height − seat drop
 
 
-def test_clamped_strength_is_reported():
+def test_extrapolated_strength_is_data_not_a_warning():
+    """Beyond the measured angles (inside the range of motion) τmax is extrapolated: reported
+    per joint in the JSON, with no warning (only a posture outside the ROM warns)."""
     r = run("body", "torques", "--agent", "M50", "--posture", "shoulder=170,wrist=50", "--json")
     assert r.exit_code == 0
     out = json.loads(r.stdout)
-    assert out["clamped"]["wrist"] is True and out["clamped"]["knee"] is False
-    assert "warning: strength of" in r.stderr and "wrist" in r.stderr
+    assert out["extrapolated"]["wrist"] is True and out["extrapolated"]["knee"] is False
+    assert out["clamped"]["wrist"] is True
+    assert "warning" not in r.stderr
 
 
 def test_seat_carries_at_most_body_and_load_and_explicit_zero_angles_stay():

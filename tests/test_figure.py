@@ -50,7 +50,7 @@ def test_shoulder_torque_by_hand(db):
     r = assess_posture(fig, fig.posture({"shoulder": 90}), 45.0)
     assert r.hand_position[0] == pytest.approx(0.69003, abs=2e-5)
     np.testing.assert_allclose(np.abs(r.tau[:5]), 45.107, atol=2e-3)
-    assert r.group[4] == "shoulder_flexion" and r.group[0] == "ankle_plantarflexion"
+    assert r.group_names[4] == "shoulder_flexion" and r.group_names[0] == "ankle_plantarflexion"
     assert r.tau[4] > 0 and r.tau[0] < 0
 
 
