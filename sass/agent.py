@@ -7,11 +7,14 @@ its own posture, with no Python loop over members.
 
 What the percentiles scale
 --------------------------
-``stature_pct`` sets stature and body mass (each its sex's mean + z·SD, ANSUR II), hence every
-segment length, mass and inertia, and the m·g·h factor of the parametric strength curves.
-``strength_pct`` sets the normalised strength: c1 + z·SD(c1) for curves and τ + z·SD for grid
-tables. ``percentile`` sets both. Grid tables are absolute torques and do not scale with body
-size.
+``stature_pct`` sets stature (normal) and body mass (log-normal), each at the same percentile of
+its sex (ANSUR II), hence every segment length, mass and inertia. ``strength_pct`` places the
+agent's *absolute* τmax of every muscle group at that percentile of the absolute τmax of its sex
+and age group, over the population's spread of body size and normalised strength: for a curve
+the normalised strength is solved for the agent's own body size, so the body-size percentile
+only sizes the body. ``percentile`` sets both. A measured subject (``stature=``, ``mass=``)
+and the members of :func:`sample_population` carry a z-score of *normalised* strength instead
+(strength for one's size), see :attr:`Agent.absolute`.
 """
 
 from __future__ import annotations
@@ -28,7 +31,16 @@ from .database import COMBOS, Curve, Database, MuscleGroup, load_database
 from .errors import AgentSpecError, RangeWarning, UnknownNameError
 from .interp import pchip
 from .schema import AGE_GROUPS, HANDS, SEXES
-from .strength import G, curve_shape, grid_eval, passive_moment, size_moments, velocity_factor
+from .strength import (
+    G,
+    body_size,
+    curve_shape,
+    grid_eval,
+    passive_moment,
+    sample_body,
+    size_moments,
+    velocity_factor,
+)
 
 _NORMAL = NormalDist()
 SEX_WORDS = {"m": "M", "male": "M", "man": "M", "f": "F", "female": "F", "woman": "F"}
@@ -57,15 +69,26 @@ class Strength:
         The agent's maximum torque of the muscle group [N·m], ≥ 0.
     mean, sd
         Mean and SD of the agent's sex and age group at the same posture and velocity [N·m].
+    extrapolated
+        True where an angle (the group's own, a grid's neighbour axis or a neighbour factor's)
+        lay outside the angles its source measured, so the value was extrapolated: held flat
+        at the edge of the measured range (a modelling choice, docs/sass.md).
+    outside_rom
+        True where the group's own angle lay outside the DOF's range of motion (a posture
+        error) and was clamped to the range; only this issues a :class:`RangeWarning`.
     clamped
-        True where an angle lay outside a table's range (or the range of motion) and was
-        clamped to its edge.
+        ``extrapolated | outside_rom`` (kept for callers written before the two were split).
     """
 
     tau_max: np.ndarray
     mean: np.ndarray
     sd: np.ndarray
-    clamped: np.ndarray
+    extrapolated: np.ndarray
+    outside_rom: np.ndarray
+
+    @property
+    def clamped(self) -> np.ndarray:
+        return self.extrapolated | self.outside_rom
 
     def percent_capable(self, required) -> np.ndarray:
         """Share of the population [%] whose strength exceeds ``|required|`` [N·m]."""
@@ -100,6 +123,14 @@ class Agent:
     hand: np.ndarray
     residual: np.ndarray  # (..., n_groups) remaining capacity in [0, 1]
     multiplier: np.ndarray  # (..., n_groups)
+    #: True: ``strength_z`` is the z of *absolute* strength within the sex and age group
+    #: (percentile agents). False: the z of normalised strength, strength for one's body size
+    #: (measured subjects, sampled populations).
+    absolute: np.ndarray = None  # bool, the agent's shape; None means all True
+
+    def __post_init__(self):
+        if self.absolute is None:
+            object.__setattr__(self, "absolute", np.ones(np.shape(self.sex), dtype=bool))
 
     # -- shape ----------------------------------------------------------------------------
     @property
@@ -114,7 +145,16 @@ class Agent:
             self,
             **{
                 f: getattr(self, f)[index]
-                for f in ("name", "sex", "stature", "mass", "strength_z", "age_group", "hand")
+                for f in (
+                    "name",
+                    "sex",
+                    "stature",
+                    "mass",
+                    "strength_z",
+                    "age_group",
+                    "hand",
+                    "absolute",
+                )
             },
             residual=self.residual[index],
             multiplier=self.multiplier[index],
@@ -215,59 +255,18 @@ class Agent:
 
         lo, hi = db.rom[dof]
         theta = angle(dof)
-        clamped = (theta < lo) | (theta > hi)
+        outside_rom = (theta < lo) | (theta > hi)
         theta = np.clip(theta, lo, hi)
         omega = 0.0 if qdot is None else g.sign * np.asarray(qdot, float)[..., col[dof]]
-
-        sex = np.broadcast_to(self.sex, shape)
-        age = np.broadcast_to(self.age_group, shape)
-        mgh = np.broadcast_to(self.mass_kg * G * self.stature_m, shape)
-        size_mean, size_var = (
-            np.where(sex == "F", size_moments(db.body["F"])[k], size_moments(db.body["M"])[k])
-            for k in (0, 1)
-        )
-        z = np.broadcast_to(self.strength_z, shape)
-        mean = np.zeros(shape)
-        sd = np.zeros(shape)
-        fv = np.ones(shape)
-        for s, a in COMBOS:
-            mask = (sex == s) & (age == a)
-            if not mask.any():
-                continue
-            res = db.resolved[(g.name, s, a)]
-            m = res.model
-            if isinstance(m, Curve):
-                shp = curve_shape(theta, m.c2, m.c3, m.shape == "gaussian")
-                mu, sig = m.c1 * shp, m.c1_sd * shp  # per unit m·g·h
-            else:
-                mu, c = grid_eval(
-                    m.own, m.nb, m.tau, theta, angle(m.neighbour) if m.neighbour else 0.0
-                )
-                sig, _ = grid_eval(
-                    m.own, m.nb, m.sd, theta, angle(m.neighbour) if m.neighbour else 0.0
-                )
-                clamped = clamped | (c & mask)
-            mean = np.where(mask, res.factor * mu, mean)
-            sd = np.where(mask, res.factor * sig, sd)
-            if res.velocity is not None and qdot is not None:
-                v = res.velocity
-                fv = np.where(mask, velocity_factor(omega, v.c4, v.c5, v.c6), fv)
-        factor, nb_clamped = self._neighbour_factor(g, angle, shape)
-        posture = fv * factor
-        clamped = clamped | nb_clamped
-        posture = posture * self._hand_factor(g, side, shape)
-        person = np.maximum(mean + z * sd, 1e-3 * mean)  # a percentile never makes strength < 0
-        if g.model == "curve":
-            # The population varies in normalised strength and in body size (independently):
-            # T = (c1 + Z1·sd1)·mgh(Z2), so E[T] = c1·E[mgh] and
-            # Var[T] = (c1² + sd1²)(E[mgh]² + Var[mgh]) − c1² E[mgh]².
-            person = person * mgh
-            var = (mean**2 + sd**2) * (size_mean**2 + size_var) - (mean * size_mean) ** 2
-            mean, sd = mean * size_mean, np.sqrt(np.maximum(var, 0.0))
+        mean, sd, fv, extrapolated = self._population(g, theta, angle, omega, qdot, shape)
+        factor, nb_extrapolated = self._neighbour_factor(g, angle, shape)
+        posture = fv * factor * self._hand_factor(g, side, shape)
+        extrapolated = extrapolated | nb_extrapolated
+        person, mean, sd = self._person(g, mean, sd, shape)
         capacity = np.broadcast_to(self.residual[..., gi] * self.multiplier[..., gi], shape)
-        if warn and np.any(clamped):
+        if warn and np.any(outside_rom):
             warnings.warn(
-                f"{g.name}: an angle outside the table's range was clamped to its edge",
+                f"{g.name}: an angle outside the range of motion of {dof} was clamped to it",
                 RangeWarning,
                 stacklevel=2,
             )
@@ -275,8 +274,67 @@ class Agent:
             tau_max=person * posture * capacity,
             mean=mean * posture,
             sd=sd * posture,
-            clamped=np.asarray(clamped),
+            extrapolated=np.asarray(extrapolated),
+            outside_rom=np.asarray(outside_rom),
         )
+
+    def _population(self, g: MuscleGroup, theta, angle, omega, qdot, shape):
+        """Mean and SD of the sex and age group's table at ``theta`` (curves: per unit m·g·h),
+        the velocity factor, and where the table was extrapolated beyond its measured angles."""
+        db = self.db
+        sex = np.broadcast_to(self.sex, shape)
+        age = np.broadcast_to(self.age_group, shape)
+        mean, sd, fv = np.zeros(shape), np.zeros(shape), np.ones(shape)
+        extrapolated = np.zeros(shape, dtype=bool)
+        for s, a in COMBOS:
+            mask = (sex == s) & (age == a)
+            if not mask.any():
+                continue
+            res = db.resolved[(g.name, s, a)]
+            m = res.model
+            if isinstance(m, Curve):
+                # outside the measured angles the shape is held flat at its edge value
+                th = np.clip(theta, m.lo, m.hi)
+                ext = th != theta
+                shp = curve_shape(th, m.c2, m.c3, m.shape == "gaussian")
+                mu, sig = m.c1 * shp, m.c1_sd * shp  # per unit m·g·h
+            else:
+                nb = angle(m.neighbour) if m.neighbour else 0.0
+                mu, ext = grid_eval(m.own, m.nb, m.tau, theta, nb)
+                sig, _ = grid_eval(m.own, m.nb, m.sd, theta, nb)
+            mean = np.where(mask, res.factor * mu, mean)
+            sd = np.where(mask, res.factor * sig, sd)
+            extrapolated = extrapolated | (ext & mask)
+            if res.velocity is not None and qdot is not None:
+                v = res.velocity
+                fv = np.where(mask, velocity_factor(omega, v.c4, v.c5, v.c6), fv)
+        return mean, sd, fv, extrapolated
+
+    def _person(self, g: MuscleGroup, mean, sd, shape):
+        """The agent's strength and the population mean and SD, in N·m at the posture's shape.
+
+        Grids are absolute: ``τ + z·SD``. A curve's population varies in normalised strength
+        and in body size, independently: ``T = (c1 + Z₁·sd₁)·mgh``, so ``E[T] = c1·E[mgh]`` and
+        ``Var[T] = (c1² + sd₁²)(E[mgh]² + Var[mgh]) − c1²E[mgh]²``. An absolute-percentile agent
+        has ``T = E[T] + z·SD[T]`` (its normalised strength solved for its own m·g·h); a
+        normalised one ``(c1 + z·sd₁)·mgh``. Strength is floored at 0.1 % of the mean.
+        """
+        z = np.broadcast_to(self.strength_z, shape)
+        if not isinstance(self.db.resolved[(g.name, "M", "18-25")].model, Curve):
+            return np.maximum(mean + z * sd, 1e-3 * mean), mean, sd
+        db = self.db
+        sex = np.broadcast_to(self.sex, shape)
+        size_mean, size_var = (
+            np.where(sex == "F", size_moments(db.body["F"])[k], size_moments(db.body["M"])[k])
+            for k in (0, 1)
+        )
+        mgh = np.broadcast_to(self.mass_kg * G * self.stature_m, shape)
+        var = (mean**2 + sd**2) * (size_mean**2 + size_var) - (mean * size_mean) ** 2
+        pop_mean, pop_sd = mean * size_mean, np.sqrt(np.maximum(var, 0.0))
+        person = np.where(
+            np.broadcast_to(self.absolute, shape), pop_mean + z * pop_sd, (mean + z * sd) * mgh
+        )
+        return np.maximum(person, 1e-3 * pop_mean), pop_mean, pop_sd
 
     def tau_max(self, dof: str, direction: str, q, qdot=None, **kw) -> np.ndarray:
         """Maximum torque [N·m] of a muscle group in posture ``q``; see :meth:`strength`."""
@@ -354,9 +412,9 @@ def make_agent(
         mult[names.index(key)] = v
     zs = z_score(stature_pct if stature_pct is not None else percentile)
     zf = z_score(strength_pct if strength_pct is not None else percentile)
-    body = db.body[sex]
-    stature = body["stature_mean"] + zs * body["stature_sd"] if stature_m is None else stature_m
-    mass = body["mass_mean"] + zs * body["mass_sd"] if mass_kg is None else mass_kg
+    h, m = body_size(db.body[sex], zs, zs)  # the same percentile of stature and of mass
+    stature = float(h) if stature_m is None else stature_m
+    mass = float(m) if mass_kg is None else mass_kg
     if not 0.5 <= stature <= 2.6:
         raise AgentSpecError(f"stature {stature:g} m is outside [0.5, 2.6] m")
     if not 10.0 <= mass <= 300.0:
@@ -373,6 +431,7 @@ def make_agent(
         np.array(hand),
         np.full(len(names), 1.0 - fatigue),
         mult,
+        np.array(stature_m is None and mass_kg is None),
     )
 
 
@@ -473,6 +532,7 @@ def stack(agents: list[Agent]) -> Agent:
         "hand",
         "residual",
         "multiplier",
+        "absolute",
     )
     return Agent(db, **{f: np.stack([np.asarray(getattr(a, f)) for a in agents]) for f in fields})
 
@@ -487,9 +547,11 @@ def sample_population(
 ) -> Agent:
     """Draw ``n`` agents from the population distributions.
 
-    Sex and age group are drawn uniformly from ``sexes`` and ``ages``; stature and strength
-    z-scores independently from N(0, 1); handedness with the ANSUR II left-handed share of each
-    sex (11.5 % of men, 9.7 % of women).
+    Sex and age group are drawn uniformly from ``sexes`` and ``ages``; stature (normal) and
+    mass (log-normal) from the bivariate model of ANSUR II with its stature–ln(mass) correlation
+    (:func:`sass.strength.sample_body`); the normalised-strength z-score from N(0, 1),
+    independent of body size (``absolute`` False); handedness with the ANSUR II left-handed
+    share of each sex (11.5 % of men, 9.7 % of women).
     """
     db = db or load_database()
     rng = np.random.default_rng(seed)
@@ -502,25 +564,21 @@ def sample_population(
             raise AgentSpecError(f"age {a!r}; expected one of {', '.join(AGE_GROUPS)}")
     sex = rng.choice(np.array(sexes), n)
     left = rng.random(n) < np.where(sex == "F", LEFT_HANDED["F"], LEFT_HANDED["M"])
-    zs = rng.standard_normal(n)
-
-    def body(what):
-        return np.where(
-            sex == "F",
-            db.body["F"][f"{what}_mean"] + zs * db.body["F"][f"{what}_sd"],
-            db.body["M"][f"{what}_mean"] + zs * db.body["M"][f"{what}_sd"],
-        )
-
+    z1, z2 = rng.standard_normal(n), rng.standard_normal(n)
+    hm = {x: sample_body(db.body[x], z1, z2) for x in SEXES}
+    stature = np.where(sex == "F", hm["F"][0], hm["M"][0])
+    mass = np.where(sex == "F", hm["F"][1], hm["M"][1])
     k = len(db.groups)
     return Agent(
         db,
         np.array([f"sample{i}" for i in range(n)]),
         sex,
-        body("stature"),
-        body("mass"),
+        stature,
+        mass,
         rng.standard_normal(n),
         rng.choice(np.array(ages), n),
         np.where(left, "left", "right"),
         np.ones((n, k)),
         np.ones((n, k)),
+        np.zeros(n, dtype=bool),
     )

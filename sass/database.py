@@ -60,6 +60,8 @@ class Curve:
     c5: float
     c6: float
     sd: tuple[float | None, ...] = (None,) * 5  # published SDs of c2..c6, where known
+    lo: float = -math.inf  # lowest measured angle [rad]; below it the shape is held flat
+    hi: float = math.inf  # highest measured angle [rad]; above it the shape is held flat
 
 
 @dataclass(frozen=True)
@@ -109,7 +111,9 @@ class Database:
     body: dict[str, dict[str, float]]  # sex -> stature/mass mean, sd, p5, p50, p95 [m, kg]
     segment_lengths: dict[tuple[str, str], float]
     segment_inertia: dict[tuple[str, str], dict[str, Any]]
-    rom: dict[str, tuple[float, float]]
+    rom: dict[
+        str, tuple[float, float]
+    ]  # the range of motion in use (weight-bearing for the ankle)
     fatigue: dict[tuple[str, str], tuple[float, float, float]]  # (region, sex) -> F, R, r
     endurance: dict[str, tuple[float, float, float]]
     agents: dict[str, dict[str, Any]]
@@ -357,6 +361,11 @@ class _Builder:
             if key is None:
                 continue
             combo = (r["sex"], r["age_group"])
+            if r.get("model"):  # a named alternative set; muscle_groups!model selects it
+                key = (key, r["model"])
+            elif r.get("measured_lo") is not None and r.get("measured_hi") is not None:
+                if r["measured_lo"] >= r["measured_hi"]:
+                    self.bad(table, i, "measured_hi", "measured_hi must exceed measured_lo")
             if combo in curves[key]:
                 self.bad(
                     table,
@@ -374,6 +383,8 @@ class _Builder:
                 r["c5"],
                 r["c6"],
                 tuple(r.get(f"c{k}_sd") for k in range(2, 7)),
+                -math.inf if r.get("measured_lo") is None else r["measured_lo"],
+                math.inf if r.get("measured_hi") is None else r["measured_hi"],
             )
         grids = self.grids()
         sex_f = {}
@@ -389,7 +400,9 @@ class _Builder:
         A = "anthropometry.xlsx"
         body = {}
         for _, _, r in self.rows(A, "stature_mass"):
-            body[r["sex"]] = {k: v for k, v in r.items() if k.startswith(("stature", "mass"))}
+            body[r["sex"]] = {
+                k: v for k, v in r.items() if k.startswith(("stature", "mass", "r_stature"))
+            }
         for sex in SEXES:
             if sex not in body:
                 t = self.t[A]["stature_mass"]
@@ -399,7 +412,11 @@ class _Builder:
         mg = self.t[S]["muscle_groups"]
         for g in self.groups:
             for sex, age in COMBOS:
-                res = self.resolve(g, sex, age, curves.get(g.name, {}), grids, sex_f, age_f)
+                own = curves.get(g.name, {})
+                if (g.name, g.model) in curves:  # an alternative curve set over the default
+                    own = {**own, **curves[(g.name, g.model)]}
+                alt = (g.name, g.model) in curves
+                res = self.resolve(g, sex, age, own, grids, sex_f, age_f, alt)
                 if isinstance(res, str):
                     row = self.group_row(g)
                     self.bad(mg, row, "model", res)
@@ -540,7 +557,7 @@ class _Builder:
         counts = {
             "DOFs": len(self.dofs),
             "muscle groups": len(self.groups),
-            "curves": sum(len(v) for v in curves.values()),
+            "curves": sum(len(v) for k, v in curves.items() if isinstance(k, str)),
             "grid points": len(self.t[S]["grids"].rows),
             "neighbour factors": len(self.t[S]["neighbours"].rows),
             "agents": len(agents),
@@ -675,8 +692,11 @@ class _Builder:
                 )
         return out
 
-    def resolve(self, g, sex, age, curves, grids, sex_f, age_f) -> Resolved | str:
-        """Find the table serving (g, sex, age), or a message saying why none does."""
+    def resolve(self, g, sex, age, curves, grids, sex_f, age_f, alt=False) -> Resolved | str:
+        """Find the table serving (g, sex, age), or a message saying why none does.
+
+        ``alt``: the group's model names an alternative set of curve rows (``curves!model``),
+        already laid over the default rows in ``curves``."""
 
         def find(table):
             for s in (sex, "any"):
@@ -711,7 +731,7 @@ class _Builder:
             return None, f"{g.name}: no data for {sex} {age}"
 
         velocity, _ = find(curves) if curves else (None, 1.0)
-        if g.model == "curve":
+        if g.model == "curve" or alt:
             model, factor = find(curves) if curves else (None, f"{g.name}: no curve rows")
         elif g.model in grids:
             model, factor = find(grids[g.model])

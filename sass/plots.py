@@ -41,6 +41,7 @@ def curve_figure(agent: Agent, dof: str, q: np.ndarray, n_lines: int = 3):
 
     Where a group's strength depends on a neighbouring DOF, one line is drawn for each of
     ``n_lines`` neighbour angles spread over the neighbour's table (other DOFs stay at ``q``).
+    A pale band under a line marks angles beyond the source's measured range (extrapolated).
     """
     import matplotlib
 
@@ -71,7 +72,8 @@ def curve_figure(agent: Agent, dof: str, q: np.ndarray, n_lines: int = 3):
             if a is not None:
                 Q[:, db.dof_index(nb)] = a
                 label += f", {nb} {np.degrees(a):.0f}°"
-            tau = agent.tau_max(g.dof, g.direction, Q, warn=False)
+            st = agent.strength(g.dof, g.direction, Q, warn=False)
+            tau = st.tau_max
             same = next((line for t, line in drawn if np.allclose(t, tau)), None)
             if same is not None:
                 same.set_label(f"{same.get_label()} (= {np.degrees(a):.0f}°)")
@@ -85,6 +87,8 @@ def curve_figure(agent: Agent, dof: str, q: np.ndarray, n_lines: int = 3):
                 lw=1.8,
             )
             drawn.append((tau, line))
+            ext = np.where(st.extrapolated, tau, np.nan)  # beyond the measured angles
+            ax.plot(np.degrees(theta), ext, lw=5, alpha=0.18, color=colours[g.sign])
     d = agent.describe()
     ax.set_xlabel(f"{dof} angle [deg]  (+ = {db.positive_motion[dof]})")
     ax.set_ylabel("maximum isometric torque τmax [N·m]")

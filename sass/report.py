@@ -21,7 +21,8 @@ def figure2_rows(agent: Agent, q: np.ndarray) -> tuple[str, list[dict]]:
     """Every muscle group's strength for one agent at posture ``q`` [rad].
 
     Returns the page title and one row per muscle group with the angles of the DOFs that the
-    group's strength depends on (its own and its neighbours) [deg].
+    group's strength depends on (its own and its neighbours) [deg], and ``extrapolated``:
+    True where an angle lies beyond the angles the group's source measured.
     """
     db = agent.db
     rows = []
@@ -42,7 +43,7 @@ def figure2_rows(agent: Agent, q: np.ndarray) -> tuple[str, list[dict]]:
                 "mean_Nm": round(float(s.mean), 2),
                 "sd_Nm": round(float(s.sd), 2),
                 "percentile": round(float(agent.strength_percentile), 1),
-                "clamped": bool(s.clamped),
+                "extrapolated": bool(s.extrapolated),
             }
         )
     d = agent.describe()
@@ -105,3 +106,17 @@ def write_csv(rows: list[dict], stream: TextIO) -> None:
     w = csv.DictWriter(stream, fieldnames=list(rows[0]), lineterminator="\n")
     w.writeheader()
     w.writerows(rows)
+
+
+#: Figure 2 column read as each database DOF's angle (a modelling choice: the paper names the
+#: rotation axes x, y, z but not their conventions; y is taken as the sagittal axis).
+PAPER1990_AXES = {"shoulder": "shoulder_y", "elbow": "elbow_y", "wrist": "wrist_y"}
+
+
+def paper1990_posture(db, row: dict) -> np.ndarray:
+    """The posture q [rad] of one Figure 2 row in database-DOF order; DOFs not listed are 0."""
+    q = np.zeros(len(db.dofs))
+    for dof, col in PAPER1990_AXES.items():
+        if dof in db.dofs and row.get(col) is not None:
+            q[db.dof_index(dof)] = row[col]
+    return q

@@ -6,6 +6,8 @@ leading axes, so a population of agents in their own postures is one call.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .interp import pchip
@@ -23,22 +25,70 @@ def curve_shape(theta, c2, c3, gaussian) -> np.ndarray:
     return np.where(gaussian, np.exp(-0.5 * u * u), np.maximum(np.cos(u), 0.0))
 
 
+def mass_lognormal(body: dict) -> tuple[float, float]:
+    """Parameters (μ, σ) of ln(mass) for a log-normal mass with the table's mean and SD.
+
+    ``σ² = ln(1 + (s_m/m̄)²)`` and ``μ = ln m̄ − σ²/2``, so the log-normal has exactly the
+    published mean and SD (ANSUR II mass is skewed, about +0.5). [ln kg], [-]
+    """
+    cv = body["mass_sd"] / body["mass_mean"]
+    s2 = math.log1p(cv * cv)
+    return math.log(body["mass_mean"]) - 0.5 * s2, math.sqrt(s2)
+
+
+def body_size(body: dict, z_stature, z_mass) -> tuple[np.ndarray, np.ndarray]:
+    """Stature [m] and mass [kg] at standard-normal scores of stature and of ln(mass).
+
+    Stature is normal (``h̄ + z·s_h``) and mass log-normal (``exp(μ + σ·z)``, see
+    :func:`mass_lognormal`); a named percentile agent uses the same z for both.
+    """
+    mu, sigma = mass_lognormal(body)
+    h = body["stature_mean"] + np.asarray(z_stature, dtype=float) * body["stature_sd"]
+    return h, np.exp(mu + sigma * np.asarray(z_mass, dtype=float))
+
+
+def stature_mass_correlation(body: dict) -> float:
+    """Correlation of stature and ln(mass) (``r_stature_ln_mass``; 0 when the cell is blank)."""
+    r = body.get("r_stature_ln_mass")
+    return 0.0 if r is None else float(r)
+
+
 def size_moments(body: dict) -> tuple[float, float]:
     """Mean and variance of m·g·h [N·m] over a population of one sex.
 
-    Stature and mass are normal and move together (one z, as agents are built):
-    ``m·h = (m̄ + z·s_m)(h̄ + z·s_h) = a + b·z + c·z²`` with ``a = m̄h̄``, ``b = m̄s_h + h̄s_m``,
-    ``c = s_m s_h``, so ``E = g(a + c)`` and ``Var = g²(b² + 2c²)``.
+    Stature h = h̄ + s_h·Z₁ is normal, ln m = μ + σ(ρZ₁ + √(1 − ρ²)Z₂) is normal with
+    correlation ρ to stature (ANSUR II, ``r_stature_ln_mass``). Tilting the normal by the
+    log-normal weight gives ``E[m^k h^j] = E[m^k]·E[(h̄ + s_h(Z + kρσ))^j]``, so
+
+    ``E[mh] = E[m](h̄ + s_hρσ)`` and ``E[m²h²] = E[m²]((h̄ + 2s_hρσ)² + s_h²)``,
+
+    with ``E[m] = m̄`` and ``E[m²] = m̄² + s_m²``.
 
     Parameters
     ----------
     body
-        ``stature_mean``, ``stature_sd`` [m] and ``mass_mean``, ``mass_sd`` [kg].
+        ``stature_mean``, ``stature_sd`` [m], ``mass_mean``, ``mass_sd`` [kg] and optionally
+        ``r_stature_ln_mass`` [-].
     """
-    m, sm = body["mass_mean"], body["mass_sd"]
+    _, sigma = mass_lognormal(body)
+    rho = stature_mass_correlation(body)
     h, sh = body["stature_mean"], body["stature_sd"]
-    a, b, c = m * h, m * sh + h * sm, sm * sh
-    return G * (a + c), G * G * (b * b + 2 * c * c)
+    m1 = body["mass_mean"]
+    m2 = m1 * m1 + body["mass_sd"] ** 2
+    e1 = m1 * (h + sh * rho * sigma)
+    e2 = m2 * ((h + 2 * sh * rho * sigma) ** 2 + sh * sh)
+    return G * e1, G * G * (e2 - e1 * e1)
+
+
+def sample_body(body: dict, z1, z2) -> tuple[np.ndarray, np.ndarray]:
+    """Stature [m] and mass [kg] of population members from independent N(0, 1) draws.
+
+    ``z1`` sets stature; ln(mass) uses ``ρ·z1 + √(1 − ρ²)·z2`` (the bivariate model of
+    :func:`size_moments`).
+    """
+    rho = stature_mass_correlation(body)
+    zm = rho * np.asarray(z1, dtype=float) + math.sqrt(1.0 - rho * rho) * np.asarray(z2, float)
+    return body_size(body, z1, zm)
 
 
 def velocity_factor(omega, c4, c5, c6) -> np.ndarray:

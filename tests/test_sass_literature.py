@@ -41,12 +41,21 @@ def test_anderson2007_plantarflexion_off_peak(db):
     assert tau == pytest.approx(115.9, abs=0.05)
 
 
-def test_anderson2007_percentile_uses_c1_sd(db):
-    """Anderson 2007 Table 3 hip extension M 18-25: c1 = 0.161 ± 0.049; at z = −1.644853 (5th
-    percentile, 3DSSPP zscores.hpp) c1 = 0.080403, so the peak is 0.080403·m·g·h."""
+def test_anderson2007_percentile_uses_pooled_c1_sd(db):
+    """A measured subject's strength percentile is of normalised strength: c1 + z·c1_sd with
+    Anderson 2007's c1 = 0.161 (hip extension M 18-25) and, since Anderson's cells hold 3-7
+    people, c1_sd from the pooled CV 0.25 of Benfica 2018 less the body-size CV:
+    CV_c1 = √((1 + 0.25²)/(1 + CV_mgh²) − 1) [computed]. z(5 %) = −1.644853."""
+    from sass.strength import size_moments
+
+    mean, var = size_moments(db.body["M"])
+    cv1 = np.sqrt((1 + 0.25**2) / (1 + var / mean**2) - 1)
+    c = db.resolved[("hip_extension", "M", "18-25")].model
+    assert c.c1 == 0.161 and c.c1_sd == pytest.approx(cv1 * 0.161, abs=1e-6)
     a = agent_from_spec("male:50,stature=1.74,mass=73,strength_pct=5", db)
     q = posture(db, hip=np.degrees(0.932))
-    assert a.tau_max("hip", "extension", q) == pytest.approx(0.080403 * 73 * 9.81 * 1.74, rel=1e-4)
+    expected = (0.161 - 1.644853 * cv1 * 0.161) * 73 * 9.81 * 1.74
+    assert a.tau_max("hip", "extension", q) == pytest.approx(expected, rel=1e-4)
 
 
 @pytest.mark.parametrize(

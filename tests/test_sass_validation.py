@@ -77,7 +77,7 @@ def test_duplicate_grid_point(data_copy):
 
 def test_unknown_dof_group_and_source(data_copy):
     edit(
-        data_copy, "strength.xlsx", "curves", {"A2": "neck", "B4": "abduction", "R6": "nobody2020"}
+        data_copy, "strength.xlsx", "curves", {"A2": "neck", "B4": "abduction", "U6": "nobody2020"}
     )
     found = problems(data_copy)
     assert any(
@@ -94,7 +94,7 @@ def test_unknown_dof_group_and_source(data_copy):
         for p in found
     )
     assert any(
-        p.startswith("strength.xlsx!curves!R6: unknown source key 'nobody2020'") for p in found
+        p.startswith("strength.xlsx!curves!U6: unknown source key 'nobody2020'") for p in found
     )
 
 

@@ -32,6 +32,11 @@ ANSUR = {
     "M": {"mass_mean": 85.5, "mass_sd": 14.2, "stature_mean": 1.7562, "stature_sd": 0.0686},
     "F": {"mass_mean": 67.8, "mass_sd": 11.0, "stature_mean": 1.6285, "stature_sd": 0.0642},
 }
+# r(stature, ln mass), recomputed from the ANSUR II public data (data-sources.md §8.1)
+ANSUR["M"]["r_stature_ln_mass"] = 0.471
+ANSUR["F"]["r_stature_ln_mass"] = 0.539
+POOLED_CV = 0.25  # midpoint of the 20.1-30 % CV of isometric strength (benfica2018)
+ANDERSON_EDGE = 0.25  # fraction of the peak down to which an Anderson fit is used as measured
 
 
 def mgh(sex: str) -> float:
@@ -279,6 +284,90 @@ REFERENCES = [
         "shared/seed",
     ),
     (
+        "chaffin1999",
+        "Chaffin DB, Andersson GBJ, Martin BJ",
+        1999,
+        "Occupational Biomechanics, 3rd ed.",
+        "Wiley",
+        "Table 4.5: torso extension 288, 232, 171 N m at 20, 40, 60 deg flexion (men)",
+        "as tabulated in jek2012 Table 2 (data-sources.md §8.2)",
+    ),
+    (
+        "jek2012",
+        "(authors not read)",
+        2012,
+        "(trunk extension strength; the secondary source of chaffin1999 Table 4.5)",
+        "J Electromyogr Kinesiol 22(6):814-820, doi 10.1016/j.jelekin.2012.04.006",
+        "Table 2",
+        "data-sources.md §8.2",
+    ),
+    (
+        "yabut1987",
+        "Yabut S, Parnianpour M, Verderame R, Kahanovitz N, Mulvihill M, Viola K, "
+        "Greenidge N, Nordin M",
+        1987,
+        "Normal trunk muscle strength and endurance in women and the effect of exercises and "
+        "electrical stimulation",
+        "(journal not read)",
+        "abstract: isometric flexion 19-109 N m, extension 38-168 N m (women)",
+        "searchworks.staging.jioinstitute.edu.in (abstract)",
+    ),
+    (
+        "beimborn1988",
+        "Beimborn DS, Morrissey MC",
+        1988,
+        "(a review of the literature related to trunk muscle performance)",
+        "Spine 13:655",
+        "extension:flexion 1.3:1 (as used by RBDL's lumbar curves)",
+        "ORB-HD/rbdl-orb@0606f2cd:addons/muscle/Millard2016TorqueMuscle.cc header",
+    ),
+    (
+        "raschke_chaffin",
+        "Raschke U, Chaffin DB (as cited by RBDL)",
+        0,
+        "(active trunk extension torque-angle data, 5 men)",
+        "(as cited in the RBDL source header; not read)",
+        "RBDL GymnastWholeBody lumbar rows",
+        "ORB-HD/rbdl-orb@0606f2cd:addons/muscle/Millard2016TorqueMuscle.cc",
+    ),
+    (
+        "wessel1994",
+        "Wessel J, Ford D, van Driesum D",
+        1994,
+        "Torque of trunk flexion and trunk flexion with axial rotation in healthy men and women",
+        "Spine 19(3)",
+        "abstract: isometric flexion torque decreased with increased trunk flexion (39 M, 43 F)",
+        "journals.lww.com (abstract)",
+    ),
+    (
+        "benfica2018",
+        "Benfica PA et al.",
+        2018,
+        "Reference values for muscle strength: a systematic review with a descriptive "
+        "meta-analysis",
+        "Braz J Phys Ther 22(5):355-369",
+        "abstract: CV of isometric strength 20.1-30 % over 14 muscle groups",
+        "PMC6157470 (abstract)",
+    ),
+    (
+        "sepic1986",
+        "Sepic SB et al. (as quoted in a review)",
+        1986,
+        "(plantarflexion strength by sex)",
+        "(not read)",
+        "F/M 0.62-0.70 (data-sources.md §8.3)",
+        "",
+    ),
+    (
+        "lunge_norms",
+        "(podiatry knowledge base; secondary, low quality)",
+        0,
+        "What is the normal range for the weight-bearing lunge test?",
+        "podiatryfaq.com",
+        "text: normal tibial angle in the lunge test often assumed 30-38 deg",
+        "podiatryfaq.com/knowledge-base/what-is-the-normal-range-for-the-weight-bearing-lunge-test",
+    ),
+    (
         MC,
         "this project",
         2026,
@@ -447,7 +536,7 @@ def strength_workbook() -> list[SheetData]:
             "curve",
             "no",
             "anderson2007",
-            "",
+            "alternative: set model to anderson2007_female (Anderson's own female rows)",
         ),
         ("knee", "flexion", "+", "knee", "curve", "no", "anderson2007", ""),
         ("knee", "extension", "-", "knee_extensors", "curve", "no", "anderson2007", ""),
@@ -459,7 +548,8 @@ def strength_workbook() -> list[SheetData]:
             "curve",
             "no",
             MC,
-            "no hip F/R published: knee region used (the nearest large lower-limb group)",
+            "no hip F/R published: knee region used (the nearest large lower-limb group); "
+            "alternative: set model to anderson2007_female (Anderson's own female rows)",
         ),
         (
             "hip",
@@ -469,10 +559,29 @@ def strength_workbook() -> list[SheetData]:
             "curve",
             "no",
             MC,
-            "no hip F/R published: knee region used (the nearest large lower-limb group)",
+            "no hip F/R published: knee region used (the nearest large lower-limb group); "
+            "alternative: set model to anderson2007_female (Anderson's own female rows)",
         ),
-        ("lumbar", "flexion", "+", "trunk", "curve", "no", "gymnast_rbdl", ""),
-        ("lumbar", "extension", "-", "trunk", "curve", "no", "gymnast_rbdl", ""),
+        (
+            "lumbar",
+            "flexion",
+            "+",
+            "trunk",
+            "curve",
+            "no",
+            "chaffin1999",
+            "alternative: set model to rbdl_lumbar (RBDL's raschke_chaffin curves)",
+        ),
+        (
+            "lumbar",
+            "extension",
+            "-",
+            "trunk",
+            "curve",
+            "no",
+            "chaffin1999",
+            "alternative: set model to rbdl_lumbar (RBDL's raschke_chaffin curves)",
+        ),
         (
             "shoulder",
             "flexion",
@@ -480,12 +589,21 @@ def strength_workbook() -> list[SheetData]:
             "shoulder",
             "curve",
             "yes",
-            "gymnast_rbdl",
+            "koski_mcgill1994",
             "alternative: set model to the grid table shoulder_flexion_koski1994",
         ),
-        ("shoulder", "extension", "-", "shoulder", "curve", "yes", "gymnast_rbdl", ""),
-        ("elbow", "flexion", "+", "elbow_flexors", "curve", "yes", "gymnast_rbdl", ""),
-        ("elbow", "extension", "-", "elbow_extensors", "curve", "yes", "gymnast_rbdl", ""),
+        ("shoulder", "extension", "-", "shoulder", "curve", "yes", "shoulder_ratio1985", ""),
+        (
+            "elbow",
+            "flexion",
+            "+",
+            "elbow_flexors",
+            "curve",
+            "yes",
+            "tsunoda1993",
+            "alternative: set model to gymnast_shape (the RBDL gymnast's shape)",
+        ),
+        ("elbow", "extension", "-", "elbow_extensors", "curve", "yes", "lategan2003", ""),
         (
             "wrist",
             "flexion",
@@ -493,7 +611,7 @@ def strength_workbook() -> list[SheetData]:
             "hand_grip",
             "curve",
             "yes",
-            "gymnast_rbdl",
+            "delp1996",
             "fatigue: Rakshit's hand-grip group ('wrist flexor' in myosuite)",
         ),
         (
@@ -509,8 +627,20 @@ def strength_workbook() -> list[SheetData]:
     ]
 
     curves = []
+    # Anderson 2007 Table 3. Every cell holds 3-7 people (34 subjects in six sex x age cells),
+    # so c1_sd is the pooled CV of benfica2018 (less the body-size CV) and the published SD
+    # is kept in the note. The tested angles are not readable: each fit is used as measured
+    # down to ANDERSON_EDGE of its peak and held flat beyond (modelling choice, item 2).
+    # Women's hip and plantarflexion rows are small cells whose F/M ratios (0.83-1.26 hip,
+    # 0.80 plantarflexion) contradict population studies: they ship as the alternative model
+    # anderson2007_female; the default female strength is the male curve x sex_factors.
+    female_alt = {("hip", "extension"), ("hip", "flexion"), ("ankle", "plantarflexion")}
     for (joint, direction, sex, age), cells in TABLE3.items():
         (c1, sd), (c2, s2), (c3, s3), (c4, s4), (c5, s5), (c6, s6) = cells
+        half = math.acos(ANDERSON_EDGE) / c2  # |theta - c3| where the fit is 25 % of peak
+        lo, hi = round(math.degrees(c3 - half), 2), round(math.degrees(c3 + half), 2)
+        alt = sex == "F" and (joint, direction) in female_alt
+        cv1 = normalised_cv(POOLED_CV, sex)
         curves.append(
             (
                 joint,
@@ -519,7 +649,7 @@ def strength_workbook() -> list[SheetData]:
                 age,
                 "cosine",
                 c1,
-                sd,
+                round(cv1 * c1, 6),
                 c2,
                 s2,
                 c3,
@@ -530,23 +660,32 @@ def strength_workbook() -> list[SheetData]:
                 s5,
                 c6,
                 s6,
+                lo,
+                hi,
+                "anderson2007_female" if alt else None,
                 "anderson2007",
-                "Table 3 mean and SD of each parameter",
+                None,
+                f"Table 3 mean of c1-c6 and SD of c2-c6; published c1 SD {sd} from a cell of "
+                f"3-7 people replaced by the pooled CV {POOLED_CV} of benfica2018 less the "
+                f"body-size CV = {cv1:.3f} [computed]; measured range (modelling choice): the "
+                f"fit down to {ANDERSON_EDGE:g} of its peak, flat beyond"
+                + ("; alternative model (small-cell female row)" if alt else ""),
             )
         )
 
-    def upper(joint, direction, sex, peak_nm, cv_abs, note, source):
-        """A gymnast-shaped curve whose population mean peak is ``peak_nm`` [N·m] and whose
-        absolute strength has the CV ``cv_abs`` (body size and normalised strength together)."""
-        _, w_max, theta, width, tvh = GYMNAST[(joint, direction)]
+    def row(joint, direction, sex, shape, peak_nm, peak_at, width, cv_abs, note, source, **kw):
+        """A curve row whose population mean at its peak angle ``peak_at`` [rad] is ``peak_nm``
+        [N·m], of ``width`` [rad] (Gaussian, c2 = 1/width), whose absolute strength has the CV
+        ``cv_abs`` (body size and normalised strength together)."""
+        w_max, tvh = GYMNAST[(joint, direction)][1], GYMNAST[(joint, direction)][4]
         c4, c5 = c4_c5(w_max, tvh)
         c1 = peak_nm / mgh(sex)
         cv1 = normalised_cv(cv_abs, sex)
-        sd = cv1 * c1
+        lo, hi = kw.get("lo"), kw.get("hi")
         note += (
             f"; c1 = peak/E[m g h] of ANSUR II {sex}; c1_sd: CV {cv_abs:.3f} of absolute "
             f"strength less the body-size CV {math.sqrt(size_cv2(sex)):.3f} = {cv1:.3f} "
-            "[computed]"
+            "[computed]; velocity c4, c5 from the gymnast set"
         )
         curves.append(
             (
@@ -554,12 +693,12 @@ def strength_workbook() -> list[SheetData]:
                 direction,
                 sex,
                 "18-25",
-                "gaussian",
+                shape,
                 round(c1, 6),
-                round(sd, 6),
+                round(cv1 * c1, 6),
                 round(1.0 / width, 6),
                 None,
-                theta,
+                round(peak_at, 6),
                 None,
                 round(c4, 6),
                 None,
@@ -567,110 +706,230 @@ def strength_workbook() -> list[SheetData]:
                 None,
                 0.0,
                 None,
+                lo,
+                hi,
+                kw.get("model"),
                 source,
+                kw.get("shape_source"),
                 note,
             )
         )
 
-    shape = {k: (lambda th, k=k: gauss(th, GYMNAST[k][2], GYMNAST[k][3])) for k in GYMNAST}
-    # Elbow flexion, Tsunoda 1993: M 69.5 N m at 60 deg (SD 18.2), F 35.4 at 90 deg (SD 9.3).
+    def gauss_through(a1, t1, a2, t2, width):
+        """Peak angle and peak of a Gaussian of ``width`` through (a1, t1), (a2, t2) [rad, N m]:
+        ln(t1/t2) = ((a2 - p)^2 - (a1 - p)^2) / (2 w^2) solved for p [computed]."""
+        p = (a2**2 - a1**2 - 2 * width**2 * math.log(t1 / t2)) / (2 * (a2 - a1))
+        return p, t1 / gauss(a1, p, width)
+
+    # -- elbow flexion: Tsunoda 1993, tested at 15-105 deg flexion (included 165-75 deg).
+    # Men: peak 69.5 N m at 60 deg, 20 % lower at 105 deg, so a Gaussian of width
+    # 45 deg / sqrt(2 ln 1.25) = 67.4 deg. Women: peak 35.4 N m at 90 deg, same width
+    # (their drop at 105 deg is not significant; the width is a modelling choice).
+    w_elbow = D(45.0) / math.sqrt(2 * math.log(1 / 0.8))
     for sex, tau, at, sd in (("M", 69.5, 60, 18.2), ("F", 35.4, 90, 9.3)):
-        peak = tau / shape[("elbow", "flexion")](D(at))
-        upper(
+        row(
             "elbow",
             "flexion",
             sex,
-            peak,
+            "gaussian",
+            tau,
+            D(at),
+            w_elbow,
             sd / tau,
-            f"modelling choice: gymnast shape, population mean scaled so that tau({at} deg) = "
-            f"{tau} N m, SD {sd} (tsunoda1993)",
+            f"modelling choice: Gaussian with tsunoda1993's peak {tau} N m at {at} deg "
+            f"(SD {sd}) and width {math.degrees(w_elbow):.1f} deg from its 20 % drop at 105 deg "
+            "(men); measured 15-105 deg, flat beyond",
             "tsunoda1993",
+            lo=15.0,
+            hi=105.0,
+            shape_source="tsunoda1993",
         )
-        upper(
+        # elbow extension: no population angle-torque source was readable; gymnast shape
+        g_ext = GYMNAST[("elbow", "extension")]
+        row(
             "elbow",
             "extension",
             sex,
-            peak / 1.19,
+            "gaussian",
+            tau / 1.19,
+            g_ext[2],
+            g_ext[3],
             0.277,
-            "modelling choice: gymnast shape; "
-            "peak = elbow-flexion peak / 1.19 (lategan2003, men; applied to both sexes); "
-            "SD from CV 0.277 (ladelfa2017)",
+            "modelling choice: peak = Tsunoda elbow-flexion peak / 1.19 (lategan2003, men; "
+            "applied to both sexes); shape (peak angle, width) from the gymnast set because no "
+            "population angle-torque source for elbow extension was found; SD from CV 0.277 "
+            "(ladelfa2017)",
             "lategan2003",
+            shape_source="gymnast_rbdl",
         )
-    # Shoulder flexion, Koski & McGill 1994 (men): 89.9 at 0 deg and 68.6 at 45 deg; least
-    # squares scale of the gymnast shape through both points. Women: about half (two studies).
-    pts = ((0.0, 89.9), (45.0, 68.6))
-    g = [shape[("shoulder", "flexion")](D(a)) for a, _ in pts]
-    sflex = sum(gi * t for gi, (_, t) in zip(g, pts, strict=True)) / sum(gi * gi for gi in g)
+        # alternative model: the gymnast shape scaled through tsunoda's peak point
+        g_fl = GYMNAST[("elbow", "flexion")]
+        row(
+            "elbow",
+            "flexion",
+            sex,
+            "gaussian",
+            tau / gauss(D(at), g_fl[2], g_fl[3]),
+            g_fl[2],
+            g_fl[3],
+            sd / tau,
+            f"alternative model: gymnast shape scaled to tau({at} deg) = {tau} N m (tsunoda1993)",
+            "tsunoda1993",
+            model="gymnast_shape",
+            shape_source="gymnast_rbdl",
+        )
+    # -- shoulder flexion: Koski & McGill 1994, men 89.9 N m at 0 deg and 68.6 at 45 deg (the
+    # torque falls as the arm rises); women half. Between the two points a Gaussian of the
+    # gymnast width (no third point is published) with the peak angle solved through both;
+    # measured 0-45 deg, flat beyond.
+    w_sh = GYMNAST[("shoulder", "flexion")][3]
+    p_sh, peak_sh = gauss_through(0.0, 89.9, D(45.0), 68.6, w_sh)
+    g_se = GYMNAST[("shoulder", "extension")]
     for sex, f in (("M", 1.0), ("F", 0.5)):
-        upper(
+        women = "; women x0.5 (koski_mcgill1994, shoulder_sex1989)" if sex == "F" else ""
+        row(
             "shoulder",
             "flexion",
             sex,
-            f * sflex,
+            "gaussian",
+            f * peak_sh,
+            p_sh,
+            w_sh,
             0.277,
-            "modelling choice: gymnast shape, "
-            "least-squares scale through koski_mcgill1994 (89.9 N m at 0 deg, 68.6 at 45 deg)"
-            + ("; women x0.5 (shoulder_sex1989)" if sex == "F" else "")
-            + "; CV 0.277 (ladelfa2017)",
+            "modelling choice: through koski_mcgill1994's 89.9 N m at 0 deg and 68.6 at 45 deg "
+            f"(peak angle {math.degrees(p_sh):.1f} deg solved; width of the gymnast set, no "
+            "third point published); measured 0-45 deg, flat beyond" + women + "; CV 0.277 "
+            "(ladelfa2017)",
             "koski_mcgill1994",
+            lo=0.0,
+            hi=45.0,
+            shape_source="koski_mcgill1994",
         )
-        upper(
+        row(
             "shoulder",
             "extension",
             sex,
-            1.25 * f * sflex,
+            "gaussian",
+            1.25 * f * peak_sh,
+            g_se[2],
+            g_se[3],
             0.277,
-            "modelling choice: "
-            "gymnast shape; peak = 1.25 x shoulder-flexion peak (extension:flexion 5:4, "
-            "shoulder_ratio1985)"
-            + ("; women x0.5 (shoulder_sex1989)" if sex == "F" else "")
-            + "; SD from CV 0.277",
+            "modelling choice: peak = 1.25 x shoulder-flexion peak (extension:flexion 5:4, "
+            "shoulder_ratio1985); shape from the gymnast set because no population "
+            "angle-torque source for shoulder extension was found" + women + "; CV 0.277",
             "shoulder_ratio1985",
+            shape_source="gymnast_rbdl",
         )
-    # Wrist flexion, Delp 1996 (men): 12.2 +- 3.7 N m at 40 deg flexion; women x0.641.
-    peak = 12.2 / shape[("wrist", "flexion")](D(40))
+    # -- wrist flexion: Delp 1996 (men) 12.2 +- 3.7 N m with its peak at 40 deg flexion; width
+    # of the gymnast set (no population width); women x0.641.
+    w_wr = GYMNAST[("wrist", "flexion")][3]
+    g_we = GYMNAST[("wrist", "extension")]
     for sex, f in (("M", 1.0), ("F", 0.641)):
-        upper(
+        women = "; women x0.641 (wrist_sex2025)" if sex == "F" else ""
+        row(
             "wrist",
             "flexion",
             sex,
-            f * peak,
+            "gaussian",
+            f * 12.2,
+            D(40.0),
+            w_wr,
             3.7 / 12.2,
-            "modelling choice: gymnast shape "
-            "scaled to tau(40 deg) = 12.2 N m (delp1996, men), CV 3.7/12.2"
-            + ("; women x0.641 (wrist_sex2025)" if sex == "F" else ""),
+            "modelling choice: peak 12.2 N m at 40 deg flexion (delp1996, men), CV 3.7/12.2; "
+            "width of the gymnast set (no population width)" + women,
             "delp1996",
+            shape_source="delp1996",
         )
-        ext = 7.1 / shape[("wrist", "extension")](0.0)
-        upper(
+        row(
             "wrist",
             "extension",
             sex,
-            f * ext,
+            "gaussian",
+            f * 7.1 / gauss(0.0, g_we[2], g_we[3]),
+            g_we[2],
+            g_we[3],
             2.1 / 7.1,
-            "modelling choice (not the "
-            "default model, see muscle_groups): gymnast shape scaled to tau(0) = 7.1 N m "
-            "(delp1996)" + ("; women x0.641 (wrist_sex2025)" if sex == "F" else ""),
+            "modelling choice (not the default model, see muscle_groups): gymnast shape scaled "
+            "to tau(0) = 7.1 N m (delp1996)" + women,
             "delp1996",
+            shape_source="gymnast_rbdl",
         )
-    # Lumbar: no population magnitude by sex; the gymnast's absolute torque is taken as the
-    # male population mean (not scaled up by the heavier ANSUR man: per-kilogram strength of an
-    # elite gymnast would overstate an average man), and women at 0.65 of men (kumar1995).
-    for direction in ("extension", "flexion"):
-        male_abs = GYMNAST[("lumbar", direction)][0]
+    # -- lumbar. Men: Chaffin 1999 Table 4.5 extension 288, 232, 171 N m at 20, 40, 60 deg of
+    # flexion (via jek2012 Table 2): a Gaussian through the three points [computed], measured
+    # 20-60 deg, flat beyond. Chaffin is chosen over studies where extension rises with
+    # flexion (data-sources.md §8.2) because it is the population table of the occupational
+    # model (3DSSPP) this toolkit compares with. Flexion = extension / 1.3 (beimborn1988, the
+    # ratio RBDL used), so it too falls with flexion, as wessel1994 reports. Women: yabut1987's
+    # isometric ranges (extension 38-168, flexion 19-109 N m); their midpoints as the mean (103
+    # and 64 N m), on the men's shape; pooled CV. F/M is then 0.36 and 0.29 at 20 deg, below
+    # kumar1995's 60-70 %: the women's own source is preferred to a ratio on the men's table.
+    pts = [(D(20), 288.0), (D(40), 232.0), (D(60), 171.0)]
+    (x1, y1), (x2, y2), (x3, y3) = [(x, math.log(y)) for x, y in pts]
+    cq = ((y3 - y2) / (x3 - x2) - (y2 - y1) / (x2 - x1)) / (x3 - x1)
+    bq = (y2 - y1) / (x2 - x1) - cq * (x1 + x2)
+    p_lx, w_lx = -bq / (2 * cq), math.sqrt(-1 / (2 * cq))
+    peak_lx = 288.0 / gauss(D(20), p_lx, w_lx)
+    edge = 288.0  # the value at 20 deg, where the measured range starts
+    for direction, ratio in (("extension", 1.0), ("flexion", 1 / 1.3)):
+        flex = "; flexion = extension / 1.3 (beimborn1988)" if ratio != 1.0 else ""
+        row(
+            "lumbar",
+            direction,
+            "M",
+            "gaussian",
+            ratio * peak_lx,
+            p_lx,
+            w_lx,
+            POOLED_CV,
+            "modelling choice: Gaussian through chaffin1999 Table 4.5 (288, 232, 171 N m at "
+            f"20, 40, 60 deg; peak {math.degrees(p_lx):.1f} deg, width "
+            f"{math.degrees(w_lx):.1f} deg [computed]); measured 20-60 deg, flat beyond"
+            + flex
+            + f"; CV {POOLED_CV} (benfica2018)",
+            "chaffin1999",
+            lo=20.0,
+            hi=60.0,
+            shape_source="chaffin1999",
+        )
+        mid = 103.0 if ratio == 1.0 else 64.0
+        row(
+            "lumbar",
+            direction,
+            "F",
+            "gaussian",
+            mid / edge * peak_lx,
+            p_lx,
+            w_lx,
+            POOLED_CV,
+            f"modelling choice: {mid:g} N m up to 20 deg flexion, the midpoint of yabut1987's "
+            "isometric range for women (extension 38-168, flexion 19-109 N m), on the men's "
+            "chaffin1999 shape; preferred to kumar1995's 60-70 % ratio on the men's table, "
+            "which would exceed yabut1987's whole range",
+            "yabut1987",
+            lo=20.0,
+            hi=60.0,
+            shape_source="chaffin1999",
+        )
+        # alternative model: RBDL's lumbar curves (raschke_chaffin, 5 men; flexion from
+        # extension by beimborn1988's 1.3:1), the absolute torque as the male mean
+        g = GYMNAST[("lumbar", direction)]
         for sex, f in (("M", 1.0), ("F", 0.65)):
-            upper(
+            row(
                 "lumbar",
                 direction,
                 sex,
-                f * male_abs,
+                "gaussian",
+                f * g[0],
+                g[2],
+                g[3],
                 0.277,
-                "modelling choice: no population trunk torque by sex was readable; the "
-                "gymnast's absolute torque (one elite male, 69.6 kg) as the male mean"
-                + ("; women x0.65 (kumar1995, 60-70 %)" if sex == "F" else "")
-                + "; SD from CV 0.277 (ladelfa2017)",
-                "gymnast_rbdl",
+                "alternative model: RBDL's lumbar curve (raschke_chaffin, 5 men"
+                + ("; flexion from extension by beimborn1988's 1.3:1" if ratio != 1 else "")
+                + ")"
+                + ("; women x0.65 (kumar1995)" if sex == "F" else ""),
+                "raschke_chaffin",
+                model="rbdl_lumbar",
+                shape_source="raschke_chaffin",
             )
 
     grids = [
@@ -808,14 +1067,44 @@ def strength_workbook() -> list[SheetData]:
         ),
     ]
     sex_factors = [
+        (
+            "hip",
+            "extension",
+            0.585,
+            "danneskiold2009",
+            "midpoint of the published 0.50-0.67; the default female hip curve is the male "
+            "curve x this ratio (modelling choice: anderson2007's female cells hold about 7 "
+            "people and give 0.83-1.26)",
+        ),
+        ("hip", "flexion", 0.585, "danneskiold2009", "as hip extension"),
+        (
+            "ankle",
+            "plantarflexion",
+            0.65,
+            "fuglmeyer1980",
+            "0.65 (sepic1986: 0.62-0.70); the default female curve is the male curve x this "
+            "ratio (modelling choice, as for the hip)",
+        ),
         ("shoulder", "flexion", 0.5, "koski_mcgill1994", "women about half of men"),
         ("shoulder", "extension", 0.5, "shoulder_sex1989", "F about 50 % of M for all movements"),
         ("elbow", "flexion", round(35.4 / 69.5, 4), "tsunoda1993", "computed: 35.4/69.5 N m"),
         ("elbow", "extension", round(35.4 / 69.5, 4), MC, "elbow-flexion ratio of tsunoda1993"),
         ("wrist", "flexion", 0.641, "wrist_sex2025", "women/men 64.1 % absolute"),
         ("wrist", "extension", 0.641, "wrist_sex2025", "women/men 64.1 % absolute"),
-        ("lumbar", "flexion", 0.65, "kumar1995", "females 60-70 % of males; midpoint"),
-        ("lumbar", "extension", 0.65, "kumar1995", "females 60-70 % of males; midpoint"),
+        (
+            "lumbar",
+            "flexion",
+            0.65,
+            "kumar1995",
+            "females 60-70 % of males; midpoint (used only if the female rows are removed)",
+        ),
+        (
+            "lumbar",
+            "extension",
+            0.65,
+            "kumar1995",
+            "females 60-70 % of males; midpoint (used only if the female rows are removed)",
+        ),
     ]
 
     # Age, for the tables measured on young adults only (danneskiold2009 abstract): men fall
@@ -855,12 +1144,38 @@ def strength_workbook() -> list[SheetData]:
                 "right",
                 1.0,
                 round(1 / 1.1272, 4),
-                "petersen1989",
-                "grip as the proxy for wrist strength: right-handers +12.72 % dominant",
+                MC,
+                "grip as the proxy for wrist torque (modelling choice): petersen1989 "
+                "right-handers +12.72 % dominant",
             ),
-            ("wrist", d, "left", 1.0, 0.9992, "petersen1989", "left-handers: -0.08 %"),
-            ("shoulder", d, "right", 1.0, 1.0, "maddux1989", "no significant difference"),
-            ("shoulder", d, "left", 1.0, 1.0, "maddux1989", "no significant difference"),
+            (
+                "wrist",
+                d,
+                "left",
+                1.0,
+                0.9992,
+                MC,
+                "grip as the proxy (modelling choice): petersen1989 left-handers -0.08 %",
+            ),
+            (
+                "shoulder",
+                d,
+                "right",
+                1.0,
+                1.0,
+                MC,
+                "no effect assumed: maddux1989 found none, but tested only internal/external "
+                "rotation and a modified abduction/adduction, not flexion/extension",
+            ),
+            (
+                "shoulder",
+                d,
+                "left",
+                1.0,
+                1.0,
+                MC,
+                "no effect assumed (maddux1989 tested rotation and ab/adduction only)",
+            ),
         ]
     handedness += [
         ("elbow", "flexion", "right", 1.0, 1.0, "elbow_hand", "no dominance effect"),
@@ -952,7 +1267,11 @@ def strength_workbook() -> list[SheetData]:
                 "c5_sd_rad_s",
                 "c6_ratio",
                 "c6_sd_ratio",
+                "measured_lo_deg",
+                "measured_hi_deg",
+                "model",
                 "source",
+                "shape_source",
                 "note",
             ],
             curves,
@@ -1129,8 +1448,10 @@ def anthropometry_workbook() -> list[SheetData]:
             64.4,
             84.6,
             110.7,
+            0.471,
             "ansur2012",
-            "computed from the public data: unweighted; linear-interpolation percentiles",
+            "computed from the public data: unweighted; linear-interpolation percentiles; "
+            "r_stature_ln_mass recomputed from the public data (skewness of mass 0.48)",
         ),
         (
             "ANSUR II",
@@ -1146,8 +1467,9 @@ def anthropometry_workbook() -> list[SheetData]:
             51.3,
             66.8,
             87.1,
+            0.539,
             "ansur2012",
-            "computed from the public data",
+            "computed from the public data; r_stature_ln_mass recomputed (skewness of mass 0.55)",
         ),
     ]
     lengths = [
@@ -1214,19 +1536,40 @@ def anthropometry_workbook() -> list[SheetData]:
         inertia.append((seg, o, e, "M", *v[:6], "deleva1996", "Table 4; CoM from the origin"))
         inertia.append((seg, o, e, "F", *v[6:], "deleva1996", "Table 4; CoM from the origin"))
     rom = [
-        ("ankle", -50, 20, "merck", "plantarflexion 50, dorsiflexion 20 (also castori2012)"),
-        ("knee", 0, 130, "merck", "flexion 0-130"),
-        ("hip", -15, 125, "merck", "hyperextension 15, flexion 125"),
+        (
+            "ankle",
+            -50,
+            38,
+            -50,
+            20,
+            MC,
+            "weight-bearing dorsiflexion 38 deg, the upper end of the 30-38 deg commonly taken "
+            "as normal in the weight-bearing lunge test (lunge_norms); the figure stands on its "
+            "feet, and a measured deep squat reaches 35-38 deg. Non-weight-bearing range "
+            "(nwb_*): plantarflexion 50, dorsiflexion 20 (merck, castori2012)",
+        ),
+        ("knee", 0, 130, None, None, "merck", "flexion 0-130"),
+        ("hip", -15, 125, None, None, "merck", "hyperextension 15, flexion 125"),
         (
             "lumbar",
             -30,
             75,
+            None,
+            None,
             "kurz_lumbar",
             "weakly sourced (secondary web page, unverified); no better trunk ROM was readable",
         ),
-        ("shoulder", -60, 180, "norkin_white", "AAOS column: extension 60, flexion 180"),
-        ("elbow", 0, 150, "norkin_white", "AAOS column: flexion 150"),
-        ("wrist", -70, 80, "norkin_white", "AAOS column: extension 70, flexion 80"),
+        (
+            "shoulder",
+            -60,
+            180,
+            None,
+            None,
+            "norkin_white",
+            "AAOS column: extension 60, flexion 180",
+        ),
+        ("elbow", 0, 150, None, None, "norkin_white", "AAOS column: flexion 150"),
+        ("wrist", -70, 80, None, None, "norkin_white", "AAOS column: extension 70, flexion 80"),
     ]
     return [
         SheetData(
@@ -1245,6 +1588,7 @@ def anthropometry_workbook() -> list[SheetData]:
                 "mass_p5_kg",
                 "mass_p50_kg",
                 "mass_p95_kg",
+                "r_stature_ln_mass_ratio",
                 "source",
                 "note",
             ],
@@ -1271,7 +1615,11 @@ def anthropometry_workbook() -> list[SheetData]:
             ],
             inertia,
         ),
-        SheetData("rom", ["dof", "lower_deg", "upper_deg", "source", "note"], rom),
+        SheetData(
+            "rom",
+            ["dof", "lower_deg", "upper_deg", "nwb_lower_deg", "nwb_upper_deg", "source", "note"],
+            rom,
+        ),
         SheetData(
             "reference_subjects",
             ["sex", "stature_m", "mass_kg", "source", "note"],
@@ -1329,10 +1677,8 @@ def fatigue_workbook() -> list[SheetData]:
         ("elbow_extensors", "any", 0.01559, 0.00125, 25.52, "rakshit2021", "pooled"),
         ("elbow_flexors", "F", 0.00965, 0.00197, 6.22, "rakshit2021", ""),
         ("elbow_flexors", "M", 0.01302, 0.00188, 8.99, "rakshit2021", ""),
-        ("elbow_flexors", "any", 0.01703, 0.00494, 4.68, "rakshit2021", "pooled"),
         ("knee_extensors", "F", 0.01407, 0.00185, 6.32, "rakshit2021", ""),
         ("knee_extensors", "M", 0.01420, 0.00153, 10.96, "rakshit2021", ""),
-        ("knee_extensors", "any", 0.00825, 0.00076, 14.85, "rakshit2021", "pooled"),
         ("hand_grip", "F", 0.01159, 0.00217, 7.39, "rakshit2021", ""),
         ("hand_grip", "M", 0.01238, 0.00178, 8.00, "rakshit2021", ""),
         ("hand_grip", "any", 0.01235, 0.00135, 12.51, "rakshit2021", "pooled"),
@@ -1367,12 +1713,39 @@ README_FATIGUE = [
     "2008 (xia_freylaw2008) (dMA/dt = C - F*MA, dMR/dt = -C + R*MF, dMF/dt = F*MA - R*MF; recovery r*R during "
     "rest, Looft 2018). region is the fatigue_region of strength.xlsx muscle_groups; a row for "
     "the agent's sex is used before an 'any' row; an empty r means 15 (looft2018).",
+    "The pooled ('any') rows of rakshit2021 for knee_extensors and elbow_flexors are not "
+    "shipped: the knee row (0.00825, 0.00076, 14.85) equals the myosuite 'Shoulder' entry, a "
+    "known transcription error, and the elbow-flexor row lies above both sexes' values; the "
+    "sex-specific rows of both serve every agent.",
     "endurance: ET = b0 * f^b1 [s] at a sustained fraction f of MVC (Frey-Law & Avin 2010), for "
     "checks of the 3CC parameters.",
 ]
 
 
-def agents_workbook(groups) -> list[SheetData]:
+def paper1990_multipliers(folder: Path) -> dict[str, float]:
+    """Multipliers that make M50's tau_max at each Figure 2 posture equal Figure 2's value.
+
+    For every Figure 2 row whose muscle group exists in the database, multiplier =
+    strength(Figure 2) / tau_max(M50 at that row's posture, sass.report.paper1990_posture),
+    evaluated on the default curves just written to ``folder`` [computed].
+    """
+    from sass import agent_from_spec, load_database
+    from sass.report import paper1990_posture
+
+    db = load_database(folder)
+    m50 = agent_from_spec("M50", db)
+    names = {g.name for g in db.groups}
+    out = {}
+    for r in db.paper1990:
+        name = f"{r['joint']}_{r['motion']}"
+        if name in names:
+            q = paper1990_posture(db, r)
+            tau = float(m50.tau_max(r["joint"], r["motion"], q, warn=False))
+            out[name] = round(r["strength"] / tau, 6)
+    return out
+
+
+def agents_workbook(groups, paper: dict[str, float] | None = None) -> list[SheetData]:
     mult = [f"{d}_{g}_ratio" for d, g, *_ in groups]
     base = {m: 1.0 for m in mult}
 
@@ -1435,6 +1808,22 @@ def agents_workbook(groups) -> list[SheetData]:
             lumbar_extension=0.9,
         ),
     ]
+    if paper:
+        rows.append(
+            row(
+                "paper1990",
+                "M",
+                50,
+                "modelling choice derived from lee1990 Figure 2: the M50 body with each "
+                "upper-limb group that Figure 2 lists and the database has (shoulder, elbow, "
+                "wrist flexion and extension) scaled so that its tau_max at Figure 2's posture "
+                "(shoulder, elbow, wrist = the Figure 2 y angles; other DOFs 0) equals Figure "
+                "2's strength; multiplier = Figure 2 value / M50 tau_max there [computed by "
+                "paper1990_multipliers]",
+                MC,
+                **paper,
+            )
+        )
     head = [
         "name",
         "sex",
@@ -1816,6 +2205,11 @@ def main(out: Path = HERE.parent) -> None:
     }
     for name, (sheets, readme) in books.items():
         write_workbook(out / name, [*sheets, sources_sheet(sheets, readme)], readme)
+    # the paper1990 agent's multipliers come from the curves just written
+    sheets = agents_workbook(groups, paper1990_multipliers(out))
+    write_workbook(
+        out / "agents.xlsx", [*sheets, sources_sheet(sheets, README_AGENTS)], README_AGENTS
+    )
     print(f"wrote {len(books)} workbooks to {out}")
 
 
