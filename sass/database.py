@@ -557,7 +557,7 @@ class _Builder:
         counts = {
             "DOFs": len(self.dofs),
             "muscle groups": len(self.groups),
-            "curves": sum(len(v) for k, v in curves.items() if isinstance(k, str)),
+            "curves": len(self.t[S]["curves"].rows),  # alternative sets included
             "grid points": len(self.t[S]["grids"].rows),
             "neighbour factors": len(self.t[S]["neighbours"].rows),
             "agents": len(agents),

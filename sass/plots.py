@@ -41,7 +41,7 @@ def curve_figure(agent: Agent, dof: str, q: np.ndarray, n_lines: int = 3):
 
     Where a group's strength depends on a neighbouring DOF, one line is drawn for each of
     ``n_lines`` neighbour angles spread over the neighbour's table (other DOFs stay at ``q``).
-    A pale band under a line marks angles beyond the source's measured range (extrapolated).
+    Pale shading under a line marks angles beyond the source's measured range (extrapolated).
     """
     import matplotlib
 
@@ -87,8 +87,10 @@ def curve_figure(agent: Agent, dof: str, q: np.ndarray, n_lines: int = 3):
                 lw=1.8,
             )
             drawn.append((tau, line))
-            ext = np.where(st.extrapolated, tau, np.nan)  # beyond the measured angles
-            ax.plot(np.degrees(theta), ext, lw=5, alpha=0.18, color=colours[g.sign])
+            # beyond the measured angles: a pale band under the line (not a line itself)
+            ax.fill_between(
+                np.degrees(theta), 0, tau, where=st.extrapolated, color=colours[g.sign], alpha=0.07
+            )
     d = agent.describe()
     ax.set_xlabel(f"{dof} angle [deg]  (+ = {db.positive_motion[dof]})")
     ax.set_ylabel("maximum isometric torque τmax [N·m]")

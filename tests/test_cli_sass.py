@@ -24,7 +24,7 @@ def test_version():
 def test_validate_ok():
     r = run("sass", "validate")
     assert r.exit_code == 0
-    assert r.output.startswith("OK: 7 DOFs, 14 muscle groups, 52 curves")
+    assert r.output.startswith("OK: 7 DOFs, 14 muscle groups, 58 curves")
 
 
 def test_validate_reports_each_problem_and_exits_2(data_copy):
