@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import math
-import os
 import re
-import tempfile
 from pathlib import Path
 
 import click
@@ -16,25 +14,7 @@ from sgm.export import to_mjcf, to_urdf
 from sgm.figure import build_figure, seated_posture
 from sgm.posture import assess_posture
 
-from .params import CliError, data_option, database, finite, to_json
-
-G = 9.81
-
-
-def parse_load(text: str) -> float:
-    """``"45N"``, ``"45"`` (newtons) or ``"4.5kg"`` → newtons; negative loads are refused."""
-    m = re.fullmatch(r"\s*([-+]?\d+(?:\.\d*)?|[-+]?\.\d+)\s*(n|kg)?\s*", text, re.IGNORECASE)
-    if not m:
-        raise click.BadParameter(
-            f"{text!r} is not a load; expected e.g. 45N or 4.5kg", param_hint="--load"
-        )
-    value = float(m.group(1)) * (G if (m.group(2) or "n").lower() == "kg" else 1.0)
-    if value < 0:
-        raise click.BadParameter(
-            f"{text!r}: a load must not be negative (it hangs from the hand, downwards)",
-            param_hint="--load",
-        )
-    return value
+from .params import CliError, data_option, database, finite, parse_load, to_json, write_text_atomic
 
 
 def parse_figure_posture(text: str, fig, strict: bool) -> tuple[np.ndarray, set[int]]:
@@ -213,24 +193,6 @@ def _export(kind, spec, figure_name, output, data_dir):
     text = (to_urdf if kind == "urdf" else to_mjcf)(fig.body, name=name)
     write_text_atomic(output, text)
     click.echo(f"wrote {output} ({fig.body.n_dof} joints: {', '.join(fig.dofs)})")
-
-
-def write_text_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temporary file and a rename."""
-    path = Path(path)
-    if path.is_dir():
-        raise CliError(f"{path} is a folder; expected a file name")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}-", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w") as fh:
-            fh.write(text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 for _kind, _doc in (("urdf", "URDF (robotics, pinocchio, ROS)"), ("mjcf", "MuJoCo MJCF XML")):

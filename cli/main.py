@@ -11,11 +11,7 @@ from importlib.metadata import PackageNotFoundError, version
 import click
 
 from sass.errors import SassError, WorkbookError
-
-try:
-    from sgm.errors import SgmError
-except ImportError:  # pragma: no cover - sgm is part of the same distribution
-    SgmError = SassError
+from sgm.errors import SgmError
 
 try:
     __version__ = version("strength-guided-motion")
@@ -47,14 +43,10 @@ def main() -> None:
 
 
 def _register() -> None:
-    from . import sass_cmds
+    from . import body_cmds, plan_cmds, sass_cmds
 
     main.add_command(sass_cmds.sass)
-    try:
-        from . import body_cmds
-    except ImportError:
-        return
-    for cmd in body_cmds.COMMANDS:
+    for cmd in (*body_cmds.COMMANDS, *plan_cmds.COMMANDS):
         main.add_command(cmd)
 
 

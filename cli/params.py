@@ -4,12 +4,16 @@ from __future__ import annotations
 
 import json
 import math
+import os
+import re
+import tempfile
 from pathlib import Path
 
 import click
 import numpy as np
 
 from sass.database import Database, load_database
+from sgm.dynamics import GRAVITY
 
 
 class CliError(click.ClickException):
@@ -91,3 +95,48 @@ def to_json(obj) -> str:
 def posture_vector(posture_deg: dict[str, float], dofs) -> np.ndarray:
     """Degrees by DOF name → q [rad] in ``dofs`` order; DOFs not named are 0."""
     return np.radians([posture_deg.get(d, 0.0) for d in dofs])
+
+
+MAX_LOAD_N = 5000.0  # the heaviest load any command accepts [N] (≈ 510 kg)
+
+
+def parse_load(text: str) -> float:
+    """``"45N"``, ``"45"`` (newtons) or ``"4.5kg"`` → newtons; negative loads are refused."""
+    m = re.fullmatch(
+        r"\s*([-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:e[-+]?[0-9]+)?)\s*(n|kg)?\s*",
+        text,
+        re.IGNORECASE,
+    )
+    if not m:
+        raise click.BadParameter(
+            f"{text!r} is not a load; expected e.g. 45N or 4.5kg", param_hint="--load"
+        )
+    value = float(m.group(1)) * (-GRAVITY[2] if (m.group(2) or "n").lower() == "kg" else 1.0)
+    if value < 0:
+        raise click.BadParameter(
+            f"{text!r}: a load must not be negative (it hangs from the hand, downwards)",
+            param_hint="--load",
+        )
+    if not math.isfinite(value) or value > MAX_LOAD_N:
+        raise click.BadParameter(
+            f"{text!r}: expected a load of at most {MAX_LOAD_N:g} N", param_hint="--load"
+        )
+    return value
+
+
+def write_text_atomic(path: Path, text: str | bytes) -> None:
+    """Write ``text`` (or bytes) to ``path`` through a temporary file and a rename."""
+    path = Path(path)
+    if path.is_dir():
+        raise CliError(f"{path} is a folder; expected a file name")
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}-", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(text.encode() if isinstance(text, str) else text)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise

@@ -74,7 +74,9 @@ class Figure:
         out = np.zeros((len(self.joints), 2), dtype=int)
         for i, j in enumerate(self.joints):
             for col, positive in enumerate((False, True)):
-                g = next(g for g in db.groups if g.dof == j.strength_dof and (g.sign > 0) == positive)
+                g = next(
+                    g for g in db.groups if g.dof == j.strength_dof and (g.sign > 0) == positive
+                )
                 out[i, col] = db.group_index(g)
         return out
 

@@ -51,7 +51,9 @@ class IKResult:
     converged: np.ndarray
 
 
-def dls_step(jac: ArrayLike, weight: ArrayLike, error: ArrayLike, damping: ArrayLike) -> np.ndarray:
+def dls_step(
+    jac: ArrayLike, weight: ArrayLike, error: ArrayLike, damping: ArrayLike
+) -> np.ndarray:
     """Joint increment of weighted damped least squares, ``W Jᵀ (J W Jᵀ + λ² I)⁻¹ e``.
 
     Parameters

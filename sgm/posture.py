@@ -142,14 +142,14 @@ def required_torques(
     return inverse_dynamics(body, q, qdot, qddot, f_ext=f_ext)
 
 
-def seat_force(fig: Figure, q: np.ndarray, load_N=0.0) -> np.ndarray:
+def seat_force(fig: Figure, q: np.ndarray, load_N=0.0, contact_m: float = 1e-3) -> np.ndarray:
     """The upward seat force [N] that best relieves the joints, between 0 and the weight of
     body and load.
 
     Feet and seat together make the seated figure statically indeterminate; while the seat
-    point touches the seat surface (within 1 mm) we take the seat force that minimises
-    Σ(τᵢ/τmaxᵢ)² (a modelling choice: people share load to stay comfortable). Once the seat
-    point has risen off the seat (lift-off) the force is 0.
+    point touches the seat surface (within ``contact_m`` [m], 1 mm by default) we take the
+    seat force that minimises Σ(τᵢ/τmaxᵢ)² (a modelling choice: people share load to stay
+    comfortable). Once the seat point has risen off the seat (lift-off) the force is 0.
     """
     tau0 = required_torques(fig, q, load_N, 0.0)
     a = tau0 - required_torques(fig, q, load_N, 1.0)  # τ(F) = τ0 − F·a
@@ -157,7 +157,7 @@ def seat_force(fig: Figure, q: np.ndarray, load_N=0.0) -> np.ndarray:
     f = np.sum(w * tau0 * a, -1) / np.maximum(np.sum(w * a * a, -1), 1e-12)
     # the feet must still push down, not pull: at most body weight plus the load
     weight = -GRAVITY[2] * (fig.body.mass.sum(-1) + fig.body.base_mass) + np.asarray(load_N)
-    touching = fig.seat_gap(q) <= 1e-3
+    touching = fig.seat_gap(q) <= contact_m
     return np.where(touching, np.clip(f, 0.0, weight), 0.0)
 
 

@@ -42,14 +42,18 @@ def test_shoulder_torque_by_hand(db):
 
     Lengths from ANSUR II ratios (upper arm 0.1909, forearm 0.1525) and de Leva's hand
     (0.0862 m of 1.741 m) for stature 1.7562 m: 0.33526, 0.26782, 0.08695 m; hand at
-    x = 0.69003 m. Masses 2.71, 1.62, 0.61 % of 85.5 kg with COMs at 57.72, 45.74, 79.00 % give
-    Σ m x = 1.43277 kg·m, so τ = 45·0.69003 + 9.81·1.43277 = 45.107 N·m at every joint from
-    the ankle to the shoulder (all other segments stand vertically above the ankle).
+    x = 0.69003 m. Masses 2.71, 1.62, 0.61 % of body mass with COMs at 57.72, 45.74, 79.00 %
+    (x = 0.19351, 0.45776, 0.67177 m) give Σ (share · x) = 0.016758 m, so
+    τ = 45·0.69003 + 9.81·M·0.016758 at every joint from the ankle to the shoulder (all
+    other segments stand vertically above the ankle): 44.917 N·m for M50's 84.345 kg (the
+    log-normal median of ANSUR II), 45.107 N·m for 85.5 kg.
     """
     fig = build_figure(agent_from_spec("M50", db), "sagittal")
     r = assess_posture(fig, fig.posture({"shoulder": 90}), 45.0)
     assert r.hand_position[0] == pytest.approx(0.69003, abs=2e-5)
-    np.testing.assert_allclose(np.abs(r.tau[:5]), 45.107, atol=2e-3)
+    mass = float(fig.agent.mass_kg)
+    np.testing.assert_allclose(np.abs(r.tau[:5]), 45 * 0.69003 + 9.81 * mass * 0.016758, atol=2e-3)
+    assert mass == pytest.approx(84.345, abs=1e-3)
     assert r.group_names[4] == "shoulder_flexion" and r.group_names[0] == "ankle_plantarflexion"
     assert r.tau[4] > 0 and r.tau[0] < 0
 

@@ -1,0 +1,20 @@
+"""The Strength Guided Motion planner (Lee, Wei, Zhao & Badler 1990, §6-7 and Appendix)."""
+
+from .monitor import STRATEGIES, Condition, condition
+from .plan import PlannerOptions, plan
+from .result import PlanResult
+from .task import LoadTrajectory, Task, TaskError, load_task, shipped_tasks
+
+__all__ = [
+    "STRATEGIES",
+    "Condition",
+    "LoadTrajectory",
+    "PlanResult",
+    "PlannerOptions",
+    "Task",
+    "TaskError",
+    "condition",
+    "load_task",
+    "plan",
+    "shipped_tasks",
+]

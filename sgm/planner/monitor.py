@@ -1,0 +1,136 @@
+"""The condition monitor (§6.1): the state of the body at a posture, for every batch member.
+
+Torques and strength come from the same path as ``sgm body torques``
+(:func:`sgm.posture.required_torques`, :meth:`sgm.figure.Figure.strength`), so a planner step
+and a posture assessment agree by construction.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sass.agent import percent_capable
+
+from ..figure import Figure, JointStrengths
+from ..kinematics import jacobian, point_position
+from ..posture import required_torques, resisting, seat_force
+
+__all__ = ["STRATEGIES", "Condition", "condition", "hand_point"]
+
+# Strategy codes, in the order of increasing discomfort (§7). ``added_joints`` is the fourth
+# family (Added Joints, Recoil and Jerk, eq. 22-23): its place in the choice is reserved.
+STRATEGIES = ("available_torque", "reducing_moment", "pull_back", "added_joints")
+AVAILABLE_TORQUE, REDUCING_MOMENT, PULL_BACK, ADDED_JOINTS = range(4)
+
+RATIO_CAP = 1e6  # a ratio with no strength left is reported as this (finite) value
+
+
+@dataclass(frozen=True, eq=False)
+class Condition:
+    """The body's state at one posture, arrays over the batch (...).
+
+    Attributes
+    ----------
+    hand, jac
+        End-effector position (mean of the effector points) [m], (..., 3), and its Jacobian
+        [m/rad], (..., 3, n).
+    load_N, seat_N
+        The load and the seat force at this posture [N].
+    tau
+        Required actuator torque [N·m], (..., n).
+    strength
+        τmax, mean and SD of both muscle groups, (..., n, 2).
+    tau_max
+        τmax of the group that must act (chosen by the sign of ``tau``) [N·m], (..., n).
+    ratio, comfort
+        r = |τ|/τmax per joint, and the comfort, max r over the body (§4) [-].
+    locked
+        Stress-locked joints: r ≥ stress_lock · cl (A.2.2).
+    """
+
+    hand: np.ndarray
+    jac: np.ndarray
+    load_N: np.ndarray
+    seat_N: np.ndarray
+    tau: np.ndarray
+    strength: JointStrengths
+    tau_max: np.ndarray
+    ratio: np.ndarray
+    comfort: np.ndarray
+    locked: np.ndarray
+
+    @property
+    def limiting(self) -> np.ndarray:
+        """Index of the joint with the highest ratio, (...)."""
+        return np.argmax(self.ratio, axis=-1)
+
+    def percent_capable(self) -> np.ndarray:
+        """Percent of the agent's sex and age capable of each joint's torque, (..., n)."""
+        mean = resisting(self.strength.mean, self.tau)
+        sd = resisting(self.strength.sd, self.tau)
+        return percent_capable(self.tau, mean, sd)
+
+
+def hand_point(fig: Figure, q, effectors: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
+    """Mean position [m] (..., 3) and mean linear Jacobian [m/rad] (..., 3, n) of the points."""
+    x = np.mean([point_position(fig.body, q, e) for e in effectors], axis=0)
+    jac = np.mean([jacobian(fig.body, q, e) for e in effectors], axis=0)
+    return x, jac
+
+
+def ratios(tau: np.ndarray, tau_max: np.ndarray) -> np.ndarray:
+    """|τ|/τmax, finite: 0 where nothing is required, RATIO_CAP where no strength is left."""
+    safe = np.where(tau_max > 0, tau_max, 1.0)
+    r = np.where(tau_max > 0, np.abs(tau) / safe, RATIO_CAP)
+    return np.minimum(np.where(tau == 0, 0.0, r), RATIO_CAP)
+
+
+def condition(
+    fig: Figure,
+    q,
+    load_N,
+    *,
+    comfort_level,
+    stress_lock: float,
+    effectors: tuple[str, ...],
+    seat_N=None,
+    seat_contact_m: float = 1e-3,
+    with_jacobian: bool = True,
+) -> Condition:
+    """Monitor the body at posture ``q`` [rad] (..., n) under the weight ``load_N`` [N].
+
+    The required torques are static (gravity of the segments and the load through Jᵀ); the
+    rate control process adds the inertial terms in dynamic mode. A seated figure's seat
+    force is solved here (:func:`sgm.posture.seat_force`) unless ``seat_N`` is given.
+    """
+    q = np.asarray(q, dtype=float)
+    load = np.asarray(load_N, dtype=float)
+    if seat_N is None:
+        batch = np.broadcast_shapes(q.shape[:-1], fig.body.batch_shape, load.shape)
+        seat_N = (
+            seat_force(fig, q, load, seat_contact_m) if fig.seat is not None else np.zeros(batch)
+        )
+    tau = required_torques(fig, q, load, seat_N)
+    strength = fig.strength(q)
+    tau_max = resisting(strength.tau_max, tau)
+    r = ratios(tau, tau_max)
+    if with_jacobian:
+        hand, jac = hand_point(fig, q, effectors)
+    else:
+        hand = np.mean([point_position(fig.body, q, e) for e in effectors], axis=0)
+        jac = np.zeros((*hand.shape, fig.body.n_dof))
+    cl = np.asarray(comfort_level, dtype=float)
+    return Condition(
+        hand=hand,
+        jac=jac,
+        load_N=np.broadcast_to(load, tau.shape[:-1]),
+        seat_N=np.broadcast_to(seat_N, tau.shape[:-1]),
+        tau=tau,
+        strength=strength,
+        tau_max=tau_max,
+        ratio=r,
+        comfort=r.max(axis=-1),
+        locked=r >= stress_lock * cl[..., None],
+    )

@@ -1,0 +1,516 @@
+"""The step loop (§6, Figure 3): condition monitor → strategy → path planning → rate control.
+
+All members of a batch (agents × tasks, each body sized from its own anthropometry) advance in
+lockstep; finished members are masked. The loop runs over steps and, inside Pull Back, over
+the joints of the figure — never over members.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from sass import Agent, stack
+
+from ..figure import Figure, build_figure
+from ..ik import dls_step, solve_ik
+from ..kinematics import balance, forward_kinematics, jacobian, point_position
+from ..posture import required_torques, resisting
+from .monitor import AVAILABLE_TORQUE, PULL_BACK, REDUCING_MOMENT, condition, ratios
+from .path import cone_half_angle, hand_direction, joint_increment
+from .rate import dynamic_timing, static_timing
+from .result import PlanResult
+from .strategies import available_torque, pull_back, reducing_moment
+from .task import Task, TaskError
+
+__all__ = ["PlannerOptions", "plan"]
+
+RUNNING, REACHED, ABORTED, STEP_LIMIT = range(4)
+# abort codes, turned into words after the loop
+UNREACHABLE, NO_STRENGTH, EXHAUSTED, NO_PROGRESS = range(1, 5)
+
+
+@dataclass(frozen=True)
+class PlannerOptions:
+    """The choices the paper leaves open (docs/algorithm.md), each a parameter.
+
+    Attributes
+    ----------
+    stress_lock
+        A joint is stress-locked at r ≥ stress_lock · cl (A.2.2).
+    release
+        Pull Back continues until the comfort is ≤ release · cl ("a region of high comfort").
+    cone_max_deg
+        Cone half-angle at pe = 1 [deg]; the half-angle is pe · cone_max_deg.
+    moment_delta_deg
+        Virtual displacement of Reducing Moment (eq. 18) [deg].
+    pull_back_deg
+        Displacement of the most stressed joint in one Pull Back step [deg] (A.3.1).
+    pull_back_patience
+        Pull Back steps without a gain in comfort before it counts as exhausted.
+    no_progress_steps
+        Steps without getting closer to the goal before the plan is aborted.
+    max_joint_step_deg
+        Largest joint increment of one step [deg].
+    static_speed_m_s
+        Hand speed of static mode with all strength in hand [m/s].
+    static_share
+        Auto mode is static when the load causes at least this share of the torque at the
+        most stressed joint at the start (the paper: heavy loads → static).
+    moment_measure
+        What Reducing Moment reduces: each joint's ``own`` moment (eq. 19) or the ratio of
+        the ``limiting`` joint.
+    seat_contact_m
+        A seated figure's seat carries weight while the seat point is within this height of
+        the seat [m]: the soft tissue under the pelvis lets it rock forward a few cm without
+        lifting off (a modelling choice; ``sgm body torques`` uses 1 mm for a held posture).
+    relaxed_cone_deg
+        Cone half-angle of Reducing Moment [deg]: perceived exertion is relaxed in
+        discomfort (§8), but the hand still approaches the goal.
+    pull_back_clearance
+        Pull Back moves the hand away from the goal by at least this fraction of its
+        displacement (sine of the angle past perpendicular).
+    """
+
+    stress_lock: float = 0.9
+    release: float = 0.9
+    cone_max_deg: float = 80.0
+    moment_delta_deg: float = 1.0
+    pull_back_deg: float = 2.0
+    pull_back_patience: int = 4
+    no_progress_steps: int = 120
+    max_joint_step_deg: float = 8.0
+    static_speed_m_s: float = 0.5
+    static_share: float = 0.5
+    pull_back_clearance: float = 0.1
+    damping: float = 0.02
+    moment_measure: str = "limiting"
+    seat_contact_m: float = 0.03
+    relaxed_cone_deg: float = 80.0
+
+
+_TASK_OVERRIDES = {
+    "load_N": "load_N",
+    "pe": "perceived_exertion",
+    "perceived_exertion": "perceived_exertion",
+    "comfort": "comfort_level",
+    "cl": "comfort_level",
+    "comfort_level": "comfort_level",
+    "mode": "mode",
+    "hands": "hands",
+    "max_steps": "max_steps",
+    "step_m": "step_m",
+    "goal": "goal",
+}
+
+
+def _members(tasks: Sequence[Task], agents: Agent) -> tuple[Agent, np.ndarray]:
+    """Every agent with every task: the member agents and each member's task index."""
+    pop = agents if agents.shape else stack([agents])
+    if len(pop.shape) != 1:
+        raise TaskError(f"agents must be one agent or a 1-D population, got shape {pop.shape}")
+    n_a, n_t = len(pop), len(tasks)
+    member_agent = pop[np.repeat(np.arange(n_a), n_t)]
+    return member_agent, np.tile(np.arange(n_t), n_a)
+
+
+def _per_task(tasks, task_index, attr, dtype=float) -> np.ndarray:
+    return np.array([getattr(tasks[i], attr) for i in task_index], dtype=dtype)
+
+
+def _load(tasks, task_index, hand, path_m, time_s) -> np.ndarray:
+    out = np.zeros(len(task_index))
+    for i, t in enumerate(tasks):  # a loop over tasks (few), each vectorised over its members
+        m = task_index == i
+        if m.any():
+            out[m] = t.load(hand[m, 2], path_m[m], time_s[m])
+    return out
+
+
+def _outward(q, w, lower, upper) -> np.ndarray:
+    """w with the joints that sit on a limit and would push past it set to 0."""
+    return np.where(((q <= lower + 1e-9) & (w < 0)) | ((q >= upper - 1e-9) & (w > 0)), 0.0, w)
+
+
+def plan(
+    task: Task | Sequence[Task],
+    agents: Agent,
+    options: PlannerOptions | None = None,
+    **overrides,
+) -> PlanResult:
+    """Plan the motion of every agent for every task (in lockstep).
+
+    Parameters
+    ----------
+    task
+        One task or several tasks of the same figure.
+    agents
+        One agent or a 1-D population.
+    options
+        The planner's free parameters (:class:`PlannerOptions`).
+    **overrides
+        Task fields for every task: ``load_N``, ``pe``, ``comfort`` (cl), ``mode``, ``hands``
+        (1 or 2), ``max_steps``, ``step_m``, ``goal``.
+
+    Returns
+    -------
+    PlanResult
+        Per member (agent-major: all tasks of agent 0, then of agent 1, ...) and per step.
+    """
+    clock0 = time.perf_counter()
+    opt = options or PlannerOptions()
+    tasks = [task] if isinstance(task, Task) else list(task)
+    unknown = set(overrides) - set(_TASK_OVERRIDES)
+    if unknown:
+        raise TaskError(
+            f"unknown override {sorted(unknown)[0]!r}; expected one of {sorted(_TASK_OVERRIDES)}"
+        )
+    mapped = {_TASK_OVERRIDES[k]: v for k, v in overrides.items() if v is not None}
+    tasks = [t.with_(**mapped) for t in tasks]
+    if len({t.figure for t in tasks}) != 1:
+        raise TaskError("plan() takes tasks of one figure; plan each figure separately")
+    member_agent, ti = _members(tasks, agents)
+    fig = build_figure(member_agent, tasks[0].figure)
+    joints = [j.name for j in fig.joints]
+    dofs = [j.strength_dof for j in fig.joints]
+    for t in tasks:
+        t.check(joints, dofs)
+    effectors = tasks[0].end_effectors or fig.end_effectors
+    if any((t.end_effectors or fig.end_effectors) != effectors for t in tasks):
+        raise TaskError("plan() takes tasks with the same end effectors")
+    for e in effectors:
+        if e not in fig.body.points:
+            raise TaskError(
+                f"{tasks[0].source}: end_effectors: unknown point {e!r} of figure {fig.name!r}"
+            )
+    return _run(fig, tasks, ti, effectors, opt, clock0)
+
+
+def _start_posture(fig: Figure, tasks, ti) -> np.ndarray:
+    starts = np.array([fig.posture(t.start_deg) for t in tasks])
+    return np.clip(starts[ti], fig.body.lower, fig.body.upper)
+
+
+def _active(fig: Figure, tasks, ti) -> np.ndarray:
+    rows = []
+    for t in tasks:
+        names = set(t.joints)
+        rows.append([not names or j.name in names or j.strength_dof in names for j in fig.joints])
+    return np.array(rows, dtype=bool)[ti]
+
+
+def _reachable(fig, q0, goal, effectors, active, tol) -> np.ndarray:
+    """Whether the goal is within reach of the (first) effector, offset as the mean is."""
+    first = point_position(fig.body, q0, effectors[0])
+    mean = np.mean([point_position(fig.body, q0, e) for e in effectors], axis=0)
+    ik = solve_ik(
+        fig.body, q0, goal + (first - mean), effectors[0], active=active, strict=False, restarts=4
+    )
+    return ik.error_m <= np.maximum(tol, 1e-3)
+
+
+def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) -> PlanResult:
+    body = fig.body
+    b = len(ti)
+    lower, upper = body.lower, body.upper
+    q = _start_posture(fig, tasks, ti)
+    active = _active(fig, tasks, ti)
+    cl = _per_task(tasks, ti, "comfort_level")
+    pe = _per_task(tasks, ti, "perceived_exertion")
+    half = cone_half_angle(pe, opt.cone_max_deg)
+    step_m = _per_task(tasks, ti, "step_m")
+    tol = _per_task(tasks, ti, "tolerance_m")
+    cap = _per_task(tasks, ti, "max_steps", int)
+    links = tuple(body.points[e][0] for e in effectors)
+    delta = np.radians(opt.moment_delta_deg)
+
+    def monitor(qq, load, **kw):
+        return condition(
+            fig,
+            qq,
+            load,
+            comfort_level=cl,
+            stress_lock=opt.stress_lock,
+            effectors=effectors,
+            seat_contact_m=opt.seat_contact_m,
+            **kw,
+        )
+
+    status = np.full(b, RUNNING)
+    code = np.zeros(b, dtype=int)
+    code_joint = np.zeros(b, dtype=int)
+    abort_step = np.full(b, -1)
+    steps = np.zeros(b, dtype=int)
+    path_m = np.zeros(b)
+    clock = np.zeros(b)
+
+    hand0 = np.mean([point_position(body, q, e) for e in effectors], axis=0)
+    goal = np.zeros((b, 3))
+    for i, t in enumerate(tasks):
+        m = ti == i
+        goal[m] = t.goal_m(np.atleast_1d(fig.agent.stature)[m], hand0[m, 1])
+    reach = _reachable(fig, q, goal, effectors, active, tol)
+    status[~reach], code[~reach], abort_step[~reach] = ABORTED, UNREACHABLE, 0
+    load = _load(tasks, ti, hand0, path_m, clock)
+    cond = monitor(q, load)
+    mode = np.array([t.mode for t in (tasks[i] for i in ti)])
+    unloaded = required_torques(fig, q, 0.0, cond.seat_N)
+    lim = cond.limiting
+    own = np.take_along_axis(cond.tau, lim[:, None], 1)[:, 0]
+    bare = np.take_along_axis(unloaded, lim[:, None], 1)[:, 0]
+    share = np.abs(own - bare) / np.maximum(np.abs(own), 1e-9)
+    mode = np.where(mode == "auto", np.where(share >= opt.static_share, "static", "dynamic"), mode)
+
+    rec: dict[str, list] = {
+        k: []
+        for k in ("q", "strategy", "hand", "load", "seat", "tau", "tmax", "mean", "sd", "ratio")
+    }
+
+    def record(c, q_now, strategy):
+        rec["q"].append(q_now)
+        rec["strategy"].append(strategy)
+        rec["hand"].append(c.hand)
+        rec["load"].append(c.load_N)
+        rec["seat"].append(c.seat_N)
+        rec["tau"].append(c.tau)
+        rec["tmax"].append(c.strength.tau_max)
+        rec["mean"].append(c.strength.mean)
+        rec["sd"].append(c.strength.sd)
+        rec["ratio"].append(c.ratio)
+
+    record(cond, q, np.full(b, -1))
+    in_pb = np.zeros(b, dtype=bool)
+    pb_stall = np.zeros(b, dtype=int)
+    best = np.linalg.norm(goal - cond.hand, axis=-1)
+    since_best = np.zeros(b, dtype=int)
+    max_steps = int(cap.max())
+
+    for k in range(max_steps):
+        dist = np.linalg.norm(goal - cond.hand, axis=-1)
+        done = (status == RUNNING) & (dist <= tol)
+        status[done] = REACHED
+        over_cap = (status == RUNNING) & (k >= cap)
+        status[over_cap] = STEP_LIMIT
+        run = status == RUNNING
+        if not run.any():
+            break
+        gdir = (goal - cond.hand) / np.maximum(dist, 1e-12)[:, None]
+        h = np.minimum(step_m, dist)
+
+        # Pull Back continues until comfort is regained or it stops helping
+        in_pb &= ~((cond.comfort <= opt.release * cl) | (pb_stall >= opt.pull_back_patience))
+        discomfort = cond.comfort >= cl
+        want_pb = in_pb | (discomfort & (pb_stall < opt.pull_back_patience))
+
+        # the two goal-directed candidates, checked by a virtual displacement (one call)
+        w1 = _outward(q, available_torque(cond, gdir, active), lower, upper)
+        # seated, the moment to reduce is the one of rising: the weight with the seat let go
+        # (the paper's force trajectory of the chair rise is the body weight, §9)
+        rising = monitor(q, load, seat_N=np.zeros(b)) if fig.seat is not None else cond
+        w2 = reducing_moment(fig, q, rising, active, delta, opt.moment_measure)
+        if fig.seat is not None:
+            # until rising is comfortable, Reducing Moment keeps the pelvis on the seat:
+            # joints whose move would lift the seat point are left out
+            rise_rate = np.swapaxes(jacobian(body, q, fig.seat), -1, -2)[..., 2]  # [m/rad]
+            gap = fig.seat_gap(q)[:, None] + rise_rate * w2 * np.radians(opt.max_joint_step_deg)
+            lifts = gap > opt.seat_contact_m
+            w2 = np.where(lifts & (rising.comfort >= cl)[:, None], 0.0, w2)
+        w2 = _outward(q, w2, lower, upper)
+        cand_dq = []
+        lengths = []
+        relaxed = np.maximum(half, np.radians(opt.relaxed_cone_deg))
+        # seated and not yet able to rise: lean to balance the weight (§9, Figure A10), the
+        # direction free of the cone, judged by the moment of rising it reduces
+        leaning = (rising.comfort >= cl) & (rising.seat_N == 0) & (cond.seat_N > 0)
+        for w, cone, free in ((w1, half, False), (w2, relaxed, leaning)):
+            d, length = hand_direction(cond.jac, w, gdir, cone, free)
+            cand_dq.append(
+                joint_increment(cond.jac, w, d, h, opt.damping, np.radians(opt.max_joint_step_deg))
+            )
+            lengths.append(length)
+        qc = np.clip(q + np.stack(cand_dq), lower, upper)
+        cc = monitor(qc, load, with_jacobian=False)
+        dist_c = np.linalg.norm(goal - cc.hand, axis=-1)
+        closer = dist_c < dist - 1e-6
+        rm_limit = np.where(discomfort, np.minimum(cond.comfort, 1.0), cl)
+        ok_at = (lengths[0] > 1e-9) & closer[0] & (cc.comfort[0] < cl)
+        ok_rm = (lengths[1] > 1e-9) & closer[1] & (cc.comfort[1] <= rm_limit)
+        if leaning.any():
+            lean = monitor(qc[1], load, seat_N=np.zeros(b), with_jacobian=False)
+            eased = lean.comfort < rising.comfort - 1e-4
+            ok_rm = np.where(
+                leaning, (lengths[1] > 1e-9) & eased & (cc.comfort[1] <= rm_limit), ok_rm
+            )
+        choice = np.where(ok_at, AVAILABLE_TORQUE, np.where(ok_rm, REDUCING_MOMENT, PULL_BACK))
+        choice = np.where(want_pb, PULL_BACK, choice)
+        exhausted = run & (choice == PULL_BACK) & (pb_stall >= opt.pull_back_patience)
+        # no strategy left: abort (the Added Joints family would be tried here)
+        kind = np.where(cond.comfort >= 1.0, NO_STRENGTH, EXHAUSTED)
+        stop = exhausted
+        status[stop], code[stop], abort_step[stop] = ABORTED, kind[stop], k
+        code_joint[stop] = cond.limiting[stop]
+        run = status == RUNNING
+
+        q_new = np.where((choice == AVAILABLE_TORQUE)[:, None], qc[0], qc[1])
+        use_pb = run & (choice == PULL_BACK)
+        if use_pb.any():
+            dq, weak = pull_back(fig, q, cond, active, np.radians(opt.pull_back_deg), links)
+            dx = np.einsum("bij,bj->bi", cond.jac, dq)
+            towards = np.sum(dx * gdir, -1) + opt.pull_back_clearance * np.linalg.norm(dx, axis=-1)
+            fix = np.where((towards > 0)[:, None], -towards[:, None] * gdir, 0.0)
+            dq = dq + dls_step(cond.jac, weak.astype(float), fix, np.full(b, opt.damping))
+            q_pb = np.clip(q + dq, lower, upper)
+            q_new = np.where(use_pb[:, None], q_pb, q_new)
+            in_pb |= use_pb
+        q_new = np.where(run[:, None], q_new, q)
+
+        hand_before = cond.hand
+        comfort_before = cond.comfort
+        load = _load(tasks, ti, cond.hand, path_m, clock)
+        cond = monitor(q_new, load)
+        moved = np.linalg.norm(cond.hand - hand_before, axis=-1)
+        path_m = path_m + np.where(run, moved, 0.0)
+        v = opt.static_speed_m_s * np.maximum(1.0 - np.maximum(comfort_before, cond.comfort), 0.1)
+        clock = clock + np.where(run, moved / v, 0.0)
+        gained = cond.comfort < comfort_before - 1e-4
+        pb_stall = np.where(use_pb, np.where(gained, 0, pb_stall + 1), np.where(run, 0, pb_stall))
+        new_dist = np.linalg.norm(goal - cond.hand, axis=-1)
+        improved = new_dist < best - 1e-4
+        best = np.where(run & improved, new_dist, best)
+        since_best = np.where(run, np.where(improved, 0, since_best + 1), since_best)
+        stuck = run & (since_best >= opt.no_progress_steps)
+        status[stuck], code[stuck], abort_step[stuck] = ABORTED, NO_PROGRESS, k
+        code_joint[stuck] = cond.limiting[stuck]
+        q = q_new
+        steps = steps + run
+        record(cond, q, np.where(run, choice, -1))
+    else:
+        dist = np.linalg.norm(goal - cond.hand, axis=-1)
+        status[(status == RUNNING) & (dist <= tol)] = REACHED
+        status[status == RUNNING] = STEP_LIMIT
+
+    arr = {k: np.moveaxis(np.array(v), 0, 1) for k, v in rec.items()}  # (B, S+1, ...)
+    return _finish(
+        fig,
+        tasks,
+        ti,
+        arr,
+        steps,
+        status,
+        code,
+        code_joint,
+        abort_step,
+        mode,
+        cl,
+        pe,
+        goal,
+        clock0,
+    )
+
+
+def _finish(
+    fig, tasks, ti, arr, steps, status, code, code_joint, abort_step, mode, cl, pe, goal, clock0
+):
+    b, s1 = arr["strategy"].shape
+    valid = np.arange(s1) <= steps[:, None]
+    # points after a member finished repeat its last state (the loop kept q unchanged)
+    strategy = np.where(valid, arr["strategy"], -1)
+    tmax_both = arr["tmax"]
+    static = static_timing(arr["q"], arr["hand"], arr["ratio"].max(-1), valid, arr["tau"], 0.5)
+    t, qdot, tau = static.t, static.qdot, arr["tau"]
+    dyn = mode == "dynamic"
+    if dyn.any():
+        timing = dynamic_timing(
+            fig, arr["q"], arr["load"], arr["seat"], tmax_both, cl, valid, arr["tau"]
+        )
+        t = np.where(dyn[:, None], timing.t, t)
+        qdot = np.where(dyn[:, None, None], timing.qdot, qdot)
+        tau = np.where(dyn[:, None, None], timing.tau, tau)
+    tau_max = resisting(tmax_both, tau)
+    ratio = ratios(tau, tau_max)
+    comfort = ratio.max(-1)
+    from sass.agent import percent_capable
+
+    pc = percent_capable(tau, resisting(arr["mean"], tau), resisting(arr["sd"], tau))
+    bal = balance(
+        fig.body, np.moveaxis(arr["q"], 1, 0), (fig.support_x[..., 0], fig.support_x[..., 1])
+    )
+    margin = np.moveaxis(bal.margin_m, 0, 1)
+    masked = np.where(valid[..., None], ratio, -np.inf).max(axis=1)
+    limiting = np.argmax(masked, axis=-1)
+    names = [j.name for j in fig.joints]
+    reason = []
+    for i in range(b):  # words only, after the loop
+        reason.append(
+            _reason(
+                status[i],
+                code[i],
+                names[code_joint[i]],
+                abort_step[i],
+                steps[i],
+                ratio[i, steps[i], code_joint[i]],
+            )
+        )
+    agent_names = np.array([str(n) for n in np.atleast_1d(fig.agent.name)])
+    q_steps = np.moveaxis(arr["q"], 1, 0)  # (S+1, B, n) against the body batch (B,)
+    joint_xyz = np.moveaxis(forward_kinematics(fig.body, q_steps).p, 0, 1)
+    point_names = tuple(fig.body.points)
+    point_xyz = np.stack(
+        [np.moveaxis(point_position(fig.body, q_steps, p), 0, 1) for p in point_names], -2
+    )
+    return PlanResult(
+        figure=fig.name,
+        joints=tuple(names),
+        task=np.array([tasks[i].name for i in ti]),
+        agent=agent_names,
+        mode=mode,
+        status=np.array(["", "reached", "aborted", "step_limit"])[status],
+        reason=np.array(reason),
+        load_N=np.array([tasks[i].load.nominal_N for i in ti]),
+        pe=pe,
+        comfort_level=cl,
+        goal=goal,
+        steps=steps,
+        t=t,
+        q=arr["q"],
+        qdot=qdot,
+        hand=arr["hand"],
+        load=arr["load"],
+        tau=tau,
+        tau_max=tau_max,
+        ratio=ratio,
+        comfort=comfort,
+        percent_capable=pc,
+        strategy=strategy,
+        balance_margin_m=margin,
+        limiting_joint=limiting,
+        abort_step=abort_step,
+        parent=tuple(fig.body.parent),
+        joint_xyz=joint_xyz,
+        points=tuple((p, int(fig.body.points[p][0])) for p in point_names),
+        point_xyz=point_xyz,
+        compute_time_s=time.perf_counter() - clock0,
+    )
+
+
+def _reason(status, code, joint, step, steps, ratio) -> str:
+    if status == REACHED:
+        return f"goal reached in {steps} steps"
+    if status == STEP_LIMIT:
+        return f"step cap of {steps} steps reached before the goal"
+    if code == UNREACHABLE:
+        return "goal out of reach of this body from the start posture (inverse kinematics)"
+    if code == NO_STRENGTH:
+        return (
+            f"no strength left: {joint} needs {ratio:.2f} of its τmax; available_torque, "
+            f"reducing_moment and pull_back exhausted at step {step}"
+        )
+    if code == EXHAUSTED:
+        return (
+            f"comfort limit exceeded at {joint} (ratio {ratio:.2f}); available_torque and "
+            f"reducing_moment cannot advance and pull_back is exhausted at step {step}"
+        )
+    return f"no progress towards the goal for many steps; limiting joint {joint} at step {step}"

@@ -1,0 +1,210 @@
+"""The rate control process (§6.3, A.1): time stamps for the planned path.
+
+Torque limits are τc = cl·τmax (eq. 3), for both muscle groups of each joint. In dynamic mode
+the path q(σ) is parameterised by its joint-space arc length σ [rad] (the hand path of eq. 5
+re-parameterised; σ stays regular where Pull Back moves joints with the hand nearly still),
+so that eq. 9 reads per joint
+
+    τ = a(σ) σ̈ + b(σ) σ̇² + c(σ),   a = M q',  b = M q'' + C(q, q') q',  c = g(q) − Jᵀ F,
+
+and eq. 12-15 bound σ̈ between the largest lower and the smallest upper joint limit, A(σ, σ̇).
+A forward pass accelerates at min A (eq. 15) from rest; a backward pass at the largest
+deceleration brings the motion to rest at the goal. In static mode (heavy, slow lifts) the
+hand speed follows the headroom: ``v = static_speed · max(1 − comfort, 0.1)``.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from ..figure import Figure
+from ..posture import required_torques
+
+__all__ = ["Timing", "dynamic_timing", "static_timing", "torque_limits"]
+
+SMOOTH_SEGMENTS = 7  # window of the path-tangent average (keyframes interpolated, §9)
+CREEP_RAD_S = 0.05  # slowest joint-path speed inside a path, so every step ends in time
+MAX_RAD_S = 6.0  # joint-path speed cap [rad/s] (fast human arm motion, ~350°/s)
+DISCOMFORT_MARGIN = 0.05  # extra band of τmax where the static torque already exceeds τc
+
+
+class Timing(NamedTuple):
+    """Per member and path point: time [s], joint rates [rad/s], accelerations [rad/s²] and
+    torques [N·m] (static torques in static mode)."""
+
+    t: np.ndarray
+    qdot: np.ndarray
+    qddot: np.ndarray
+    tau: np.ndarray
+
+
+def torque_limits(tau_max_both: np.ndarray, cl) -> tuple[np.ndarray, np.ndarray]:
+    """τc (eq. 3): the lower and upper torque limits [N·m], −cl·τmax⁻ and +cl·τmax⁺."""
+    cl = np.asarray(cl, dtype=float)[..., None]
+    return -cl * tau_max_both[..., 0], cl * tau_max_both[..., 1]
+
+
+def _segments(q: np.ndarray) -> np.ndarray:
+    """Joint-space length of each step [rad], (..., K)."""
+    return np.linalg.norm(np.diff(q, axis=-2), axis=-1)
+
+
+def static_timing(q, hand, comfort, valid, tau, static_speed_m_s: float) -> Timing:
+    """Static mode: hand speed from the headroom, joint speed capped at MAX_RAD_S."""
+    ds = np.linalg.norm(np.diff(hand, axis=-2), axis=-1)
+    dsig = _segments(q)
+    v = static_speed_m_s * np.maximum(1.0 - np.maximum(comfort[..., :-1], comfort[..., 1:]), 0.1)
+    dt = np.maximum(ds / v, dsig / MAX_RAD_S)
+    dt = np.where(valid[..., 1:], dt, 0.0)
+    t = np.concatenate([np.zeros_like(dt[..., :1]), np.cumsum(dt, axis=-1)], axis=-1)
+    qdot = _rate(q, t)
+    qddot = _rate(qdot, t)
+    return Timing(t, qdot, qddot, tau)
+
+
+def _rate(x: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Time derivative along axis -2 by differences (0 at the ends and where dt = 0)."""
+    dt = np.diff(t, axis=-1)[..., None]
+    d = np.where(dt > 0, np.diff(x, axis=-2) / np.where(dt > 0, dt, 1.0), 0.0)
+    out = np.zeros_like(x)
+    out[..., 1:-1, :] = 0.5 * (d[..., 1:, :] + d[..., :-1, :])
+    return out
+
+
+def _smooth(slope: np.ndarray, weight: np.ndarray, window: int) -> np.ndarray:
+    """Arc-length-weighted moving average of the tangent over ``window`` segments.
+
+    The planner's path zig-zags where strategies alternate (the paper's "jagged" paths, §9);
+    differentiating that zig-zag twice would make every corner a stop. The rate control
+    times the path as keyframes interpolated through it, i.e. with its tangent averaged over
+    a few steps (a modelling choice, docs/algorithm.md).
+    """
+    if window <= 1 or slope.shape[-2] < 2:
+        return slope
+    kernel = np.ones(window)
+    k = slope.shape[-2]
+    pad = window // 2
+
+    def run(x):
+        xp = np.concatenate(
+            [np.repeat(x[..., :1], pad, -1), x, np.repeat(x[..., -1:], pad, -1)], -1
+        )
+        c = np.cumsum(np.concatenate([np.zeros_like(xp[..., :1]), xp], -1), -1)
+        return (c[..., window:] - c[..., :-window])[..., :k]
+
+    del kernel
+    wsum = run(weight)
+    num = np.stack([run(weight * slope[..., j]) for j in range(slope.shape[-1])], -1)
+    avg = num / np.where(wsum > 0, wsum, 1.0)[..., None]
+    return np.where((weight > 0)[..., None], avg, 0.0)
+
+
+def _u_bounds(a, b, c, lo, hi, x):
+    """Bounds of σ̈ over the joints at σ̇² = x, and whether the torques fit at all."""
+    rest_lo, rest_hi = lo - c - b * x[..., None], hi - c - b * x[..., None]
+    small = np.abs(a) < 1e-9
+    safe = np.where(small, 1.0, a)
+    up = np.where(a > 0, rest_hi, rest_lo) / safe
+    down = np.where(a > 0, rest_lo, rest_hi) / safe
+    u_hi = np.min(np.where(small, np.inf, up), axis=-1)
+    u_lo = np.max(np.where(small, -np.inf, down), axis=-1)
+    fits = np.all(~small | ((rest_lo <= 1e-9) & (rest_hi >= -1e-9)), axis=-1)
+    return u_lo, u_hi, fits & (u_lo <= u_hi)
+
+
+def _controlled(a, b, c, lo, hi, dsig, iterations: int = 30):
+    """Time-optimal σ̇² = x and σ̈ = u at every point, from rest to rest (TOPP by
+    reachability: Pham & Pham 2018, "A new approach to time-optimal path parameterization
+    based on reachability analysis", IEEE T-RO 34(3)).
+
+    Backward, the largest x at point k from which the path can still be brought to rest is
+    found by bisection (the set of such x is an interval containing 0, because standing
+    still, u = 0, always fits the widened limits). Forward, each point takes the largest
+    σ̈ that its own joint limits allow and that keeps the next point controllable, so every
+    point's torques a·u + b·x + c respect τc at that point.
+    """
+    n_pts = a.shape[0]
+    mvc_x = np.full(a.shape[:-1], MAX_RAD_S**2)
+    reach = np.zeros(a.shape[:-1])  # largest controllable x per point; 0 at the last
+
+    def feasible(k, x, nxt):
+        u_lo, u_hi, fits = _u_bounds(a[k], b[k], c[k], lo[k], hi[k], x)
+        two = 2.0 * dsig[k]
+        step_lo = np.where(two > 0, -x / np.where(two > 0, two, 1.0), -np.inf)
+        step_hi = np.where(two > 0, (nxt - x) / np.where(two > 0, two, 1.0), np.inf)
+        still = (two > 0) | (x <= nxt + 1e-12)  # a zero-length segment keeps x
+        return fits & still & (np.maximum(u_lo, step_lo) <= np.minimum(u_hi, step_hi))
+
+    for k in range(n_pts - 2, -1, -1):
+        x_lo, x_hi = np.zeros(a.shape[1:-1]), mvc_x[k].copy()
+        top = feasible(k, x_hi, reach[k + 1])
+        for _ in range(iterations):
+            mid = 0.5 * (x_lo + x_hi)
+            ok = feasible(k, mid, reach[k + 1])
+            x_lo, x_hi = np.where(ok, mid, x_lo), np.where(ok, x_hi, mid)
+        reach[k] = np.where(top, mvc_x[k], x_lo)
+    x = np.zeros(a.shape[:-1])
+    u = np.zeros(a.shape[:-1])
+    for k in range(n_pts - 1):
+        u_hi = _u_bounds(a[k], b[k], c[k], lo[k], hi[k], x[k])[1]
+        two = 2.0 * dsig[k]
+        cap = (reach[k + 1] - x[k]) / np.where(two > 0, two, 1.0)
+        uk = np.maximum(np.minimum(u_hi, cap), -x[k] / np.where(two > 0, two, 1.0))
+        u[k] = np.where(two > 0, uk, 0.0)
+        x[k + 1] = np.maximum(np.where(two > 0, x[k] + two * u[k], x[k]), 0.0)
+    return x, u
+
+
+def dynamic_timing(fig: Figure, q, load_N, seat_N, tau_max_both, cl, valid, static_tau) -> Timing:
+    """Dynamic mode: σ̈ ≤ min A(σ, σ̇) (eq. 9-15), forward and backward passes.
+
+    Arrays are (B, K+1, ...) with a batch of B members over K+1 path points; ``valid`` masks
+    the points each member reached (the rest repeat its last posture).
+    """
+    dsig = np.where(valid[..., 1:], _segments(q), 0.0)  # (B, K)
+    moving = dsig > 1e-9
+    safe = np.where(moving, dsig, 1.0)[..., None]
+    slope = np.where(moving[..., None], np.diff(q, axis=-2) / safe, 0.0)  # q' per segment
+    slope = _smooth(slope, dsig, SMOOTH_SEGMENTS)
+    qp = np.zeros_like(q)
+    qp[..., :-1, :] += slope
+    qp[..., 1:, :] += slope
+    count = np.zeros(q.shape[:-1])
+    count[..., :-1] += moving
+    count[..., 1:] += moving
+    qp = qp / np.maximum(count, 1)[..., None]
+    qpp = np.zeros_like(q)
+    span = 0.5 * (dsig[..., 1:] + dsig[..., :-1])
+    ok = moving[..., 1:] & moving[..., :-1]
+    qpp[..., 1:-1, :] = np.where(
+        ok[..., None], np.diff(slope, axis=-2) / np.where(ok, span, 1.0)[..., None], 0.0
+    )
+    # per point: c (static), a = M q', b = M q'' + C(q, q') q' via inverse dynamics
+    qq, qpt, qppt = (np.moveaxis(x, -2, 0) for x in (q, qp, qpp))  # (K+1, B, n)
+    load, seat = (np.moveaxis(x, -1, 0) for x in (load_N, seat_N))
+    c = np.moveaxis(static_tau, -2, 0)
+    a = required_torques(fig, qq, load, seat, qddot=qpt) - c
+    b = required_torques(fig, qq, load, seat, qdot=qpt, qddot=qppt) - c
+    lo, hi = torque_limits(np.moveaxis(tau_max_both, -3, 0), np.asarray(cl)[None])
+    strength = np.moveaxis(tau_max_both, -3, 0)
+    # where the static torque already exceeds τc (discomfort), allow a small band beyond it
+    lo = np.where(c < lo, c - DISCOMFORT_MARGIN * strength[..., 0], lo)
+    hi = np.where(c > hi, c + DISCOMFORT_MARGIN * strength[..., 1], hi)
+
+    dsig_t = np.moveaxis(dsig, -1, 0)  # (K, B)
+    x, u = _controlled(a, b, c, lo, hi, dsig_t)
+    speed = np.sqrt(x)
+    seg = speed[:-1] + speed[1:]
+    dt = np.where(
+        dsig_t > 0,
+        np.where(seg > 0, 2.0 * dsig_t / np.where(seg > 0, seg, 1.0), dsig_t / CREEP_RAD_S),
+        0.0,
+    )
+    tau = a * u[..., None] + b * x[..., None] + c
+    t = np.concatenate([np.zeros_like(x[:1]), np.cumsum(dt, axis=0)])
+    qdot = qpt * speed[..., None]
+    qddot = qpt * u[..., None] + qppt * x[..., None]
+    back = (np.moveaxis(v, 0, -1 if v.ndim == 2 else -2) for v in (t, qdot, qddot, tau))
+    return Timing(*back)
