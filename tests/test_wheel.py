@@ -74,3 +74,24 @@ def test_wheel_ships_data_and_validates(tmp_path):
     )
     assert out.returncode == 0, out.stderr
     assert out.stdout.startswith("OK: 7 DOFs")
+    # the tasks ship next to the workbooks: plan one from the installed package
+    assert "sass/_data/tasks/lift-middle-shelf.toml" in names
+    planned = subprocess.run(
+        [
+            str(venv / "bin" / "sgm"),
+            "plan",
+            "lift-top-shelf",
+            "--agent",
+            "M50",
+            "--json",
+            "--out",
+            str(tmp_path / "out"),
+        ],
+        cwd=tmp_path,
+        env=env,
+        capture_output=True,
+        text=True,
+    )
+    assert planned.returncode == 0, planned.stderr
+    assert '"status": "reached"' in planned.stdout
+    assert (tmp_path / "out" / "path.png").stat().st_size > 10_000
