@@ -7,7 +7,20 @@ import numpy as np
 
 from ..ik import dls_step
 
-__all__ = ["cone_half_angle", "hand_direction", "joint_increment", "project_to_cone"]
+__all__ = [
+    "angle_to",
+    "cone_half_angle",
+    "hand_direction",
+    "joint_increment",
+    "project_to_cone",
+]
+
+
+def angle_to(d: np.ndarray, axis: np.ndarray) -> np.ndarray:
+    """Angle [rad] between displacements ``d`` and unit directions ``axis`` (..., 3)."""
+    n = np.linalg.norm(d, axis=-1)
+    cos = np.sum(d * axis, -1) / np.where(n > 0, n, 1.0)
+    return np.where(n > 0, np.arccos(np.clip(cos, -1.0, 1.0)), 0.0)
 
 
 def cone_half_angle(pe, max_deg: float = 80.0) -> np.ndarray:
@@ -57,20 +70,35 @@ def joint_increment(
     step_m,
     damping: float = 0.02,
     max_joint_step: float = 0.15,
+    q: np.ndarray | None = None,
+    limits: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """Joint increments dθ [rad] that move the hand ``step_m`` [m] along ``direction``.
 
     dθ follows w itself (the headroom is proportional to dθ, eq. 2), scaled to the step, plus
     the smallest correction, weighted by |w|, that turns J dθ onto the planned direction
     (damped least squares, :func:`sgm.ik.dls_step`). Joints with w = 0 (stress-locked,
-    inactive) do not move. No joint moves more than ``max_joint_step`` [rad] in one step.
+    inactive) do not move; with ``q`` and ``limits`` given, joints on a limit that the step
+    would push past it are frozen and the step re-solved without them. No joint moves more
+    than ``max_joint_step`` [rad] in one step.
     """
     step = np.asarray(step_m, dtype=float)
-    v = np.einsum("...ij,...j->...i", jac, w)
-    vlen = np.linalg.norm(v, axis=-1)
-    scale = step / np.where(vlen > 1e-12, vlen, np.inf)
-    base = scale[..., None] * w
-    wanted = step[..., None] * direction - scale[..., None] * v
-    dq = base + dls_step(jac, np.abs(w), wanted, np.full(step.shape, damping))
+    lam = np.full(step.shape, damping)
+
+    def solve(w):
+        v = np.einsum("...ij,...j->...i", jac, w)
+        vlen = np.linalg.norm(v, axis=-1)
+        scale = step / np.where(vlen > 1e-12, vlen, np.inf)
+        top = np.max(np.abs(w), axis=-1, keepdims=True)
+        weight = np.abs(w) / np.where(top > 0, top, 1.0)  # only the relative headroom
+        wanted = step[..., None] * direction - scale[..., None] * v
+        return scale[..., None] * w + dls_step(jac, weight, wanted, lam)
+
+    dq = solve(w)
+    if q is not None and limits is not None:
+        lo, hi = limits
+        blocked = ((q <= lo + 1e-9) & (dq < 0)) | ((q >= hi - 1e-9) & (dq > 0))
+        if blocked.any():
+            dq = np.where(blocked.any(-1, keepdims=True), solve(np.where(blocked, 0.0, w)), dq)
     biggest = np.max(np.abs(dq), axis=-1, keepdims=True)
     return dq * np.minimum(1.0, max_joint_step / np.where(biggest > 0, biggest, 1.0))

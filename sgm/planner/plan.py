@@ -15,12 +15,13 @@ import numpy as np
 
 from sass import Agent, stack
 
+from ..dynamics import GRAVITY
 from ..figure import Figure, build_figure
 from ..ik import dls_step, solve_ik
 from ..kinematics import balance, forward_kinematics, jacobian, point_position
-from ..posture import required_torques, resisting
+from ..posture import resisting
 from .monitor import AVAILABLE_TORQUE, PULL_BACK, REDUCING_MOMENT, condition, ratios
-from .path import cone_half_angle, hand_direction, joint_increment
+from .path import angle_to, cone_half_angle, hand_direction, joint_increment
 from .rate import dynamic_timing, static_timing
 from .result import PlanResult
 from .strategies import available_torque, pull_back, reducing_moment
@@ -58,8 +59,10 @@ class PlannerOptions:
     static_speed_m_s
         Hand speed of static mode with all strength in hand [m/s].
     static_share
-        Auto mode is static when the load causes at least this share of the torque at the
-        most stressed joint at the start (the paper: heavy loads → static).
+        Auto mode is static when the load is at least this fraction of body weight (the
+        paper: a light load is fast, heavy loads are slow and static, A.1). The default 0.02
+        is about 40 % of the weight of one arm (4.9 % of body mass, de Leva 1996), so above
+        it the load, not the arm's own inertia, dominates.
     moment_measure
         What Reducing Moment reduces: each joint's ``own`` moment (eq. 19) or the ratio of
         the ``limiting`` joint.
@@ -67,6 +70,8 @@ class PlannerOptions:
         A seated figure's seat carries weight while the seat point is within this height of
         the seat [m]: the soft tissue under the pelvis lets it rock forward a few cm without
         lifting off (a modelling choice; ``sgm body torques`` uses 1 mm for a held posture).
+    cone_slack_deg
+        How far past the cone a realised step may turn [deg] (the step is planned linearly).
     relaxed_cone_deg
         Cone half-angle of Reducing Moment [deg]: perceived exertion is relaxed in
         discomfort (§8), but the hand still approaches the goal.
@@ -84,11 +89,12 @@ class PlannerOptions:
     no_progress_steps: int = 120
     max_joint_step_deg: float = 8.0
     static_speed_m_s: float = 0.5
-    static_share: float = 0.5
+    static_share: float = 0.02
     pull_back_clearance: float = 0.1
     damping: float = 0.02
     moment_measure: str = "limiting"
     seat_contact_m: float = 0.03
+    cone_slack_deg: float = 1.0
     relaxed_cone_deg: float = 80.0
 
 
@@ -257,11 +263,8 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
     load = _load(tasks, ti, hand0, path_m, clock)
     cond = monitor(q, load)
     mode = np.array([t.mode for t in (tasks[i] for i in ti)])
-    unloaded = required_torques(fig, q, 0.0, cond.seat_N)
-    lim = cond.limiting
-    own = np.take_along_axis(cond.tau, lim[:, None], 1)[:, 0]
-    bare = np.take_along_axis(unloaded, lim[:, None], 1)[:, 0]
-    share = np.abs(own - bare) / np.maximum(np.abs(own), 1e-9)
+    weight = -GRAVITY[2] * (body.mass.sum(-1) + body.base_mass)
+    share = load / weight
     mode = np.where(mode == "auto", np.where(share >= opt.static_share, "static", "dynamic"), mode)
 
     rec: dict[str, list] = {
@@ -287,6 +290,8 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
     best = np.linalg.norm(goal - cond.hand, axis=-1)
     since_best = np.zeros(b, dtype=int)
     max_steps = int(cap.max())
+    max_joint = np.radians(opt.max_joint_step_deg)
+    slack = np.radians(opt.cone_slack_deg)
 
     for k in range(max_steps):
         dist = np.linalg.norm(goal - cond.hand, axis=-1)
@@ -319,31 +324,41 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
             lifts = gap > opt.seat_contact_m
             w2 = np.where(lifts & (rising.comfort >= cl)[:, None], 0.0, w2)
         w2 = _outward(q, w2, lower, upper)
-        cand_dq = []
-        lengths = []
         relaxed = np.maximum(half, np.radians(opt.relaxed_cone_deg))
         # seated and not yet able to rise: lean to balance the weight (§9, Figure A10), the
         # direction free of the cone, judged by the moment of rising it reduces
         leaning = (rising.comfort >= cl) & (rising.seat_N == 0) & (cond.seat_N > 0)
+        # candidates: each strategy at the full step and at a third of it, all checked by
+        # one virtual displacement (the monitor at the candidate postures)
+        cand, lengths, cones = [], [], []
         for w, cone, free in ((w1, half, False), (w2, relaxed, leaning)):
             d, length = hand_direction(cond.jac, w, gdir, cone, free)
-            cand_dq.append(
-                joint_increment(cond.jac, w, d, h, opt.damping, np.radians(opt.max_joint_step_deg))
-            )
-            lengths.append(length)
-        qc = np.clip(q + np.stack(cand_dq), lower, upper)
+            for scale in (1.0, 1.0 / 3.0):
+                dq = joint_increment(
+                    cond.jac, w, d, h * scale, opt.damping, max_joint, q, (lower, upper)
+                )
+                cand.append(dq)
+                lengths.append(length)
+                cones.append(np.where(free, np.pi, cone))
+        qc = np.clip(q + np.stack(cand), lower, upper)  # (4, B, n): AT, AT/3, RM, RM/3
         cc = monitor(qc, load, with_jacobian=False)
-        dist_c = np.linalg.norm(goal - cc.hand, axis=-1)
-        closer = dist_c < dist - 1e-6
+        closer = np.linalg.norm(goal - cc.hand, axis=-1) < dist - 1e-6
+        # the realised hand motion (not only its linear prediction) must stay in the cone
+        turn = angle_to(cc.hand - cond.hand, gdir)
+        fits = (np.stack(lengths) > 1e-9) & (turn <= np.stack(cones) + slack)
         rm_limit = np.where(discomfort, np.minimum(cond.comfort, 1.0), cl)
-        ok_at = (lengths[0] > 1e-9) & closer[0] & (cc.comfort[0] < cl)
-        ok_rm = (lengths[1] > 1e-9) & closer[1] & (cc.comfort[1] <= rm_limit)
+        good = (
+            fits & closer & (cc.comfort <= np.stack([cl - 1e-12, cl - 1e-12, rm_limit, rm_limit]))
+        )
         if leaning.any():
-            lean = monitor(qc[1], load, seat_N=np.zeros(b), with_jacobian=False)
-            eased = lean.comfort < rising.comfort - 1e-4
-            ok_rm = np.where(
-                leaning, (lengths[1] > 1e-9) & eased & (cc.comfort[1] <= rm_limit), ok_rm
+            lean = monitor(qc[2:], load, seat_N=np.zeros(b), with_jacobian=False)
+            eased = (
+                fits[2:] & (lean.comfort < rising.comfort - 1e-4) & (cc.comfort[2:] <= rm_limit)
             )
+            good[2:] = np.where(leaning, eased, good[2:])
+        pick = np.argmax(good, axis=0)  # the first good candidate, in order of preference
+        ok_at = good[0] | good[1]
+        ok_rm = good[2] | good[3]
         choice = np.where(ok_at, AVAILABLE_TORQUE, np.where(ok_rm, REDUCING_MOMENT, PULL_BACK))
         choice = np.where(want_pb, PULL_BACK, choice)
         exhausted = run & (choice == PULL_BACK) & (pb_stall >= opt.pull_back_patience)
@@ -354,7 +369,7 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
         code_joint[stop] = cond.limiting[stop]
         run = status == RUNNING
 
-        q_new = np.where((choice == AVAILABLE_TORQUE)[:, None], qc[0], qc[1])
+        q_new = np.take_along_axis(qc, pick[None, :, None], 0)[0]
         use_pb = run & (choice == PULL_BACK)
         if use_pb.any():
             dq, weak = pull_back(fig, q, cond, active, np.radians(opt.pull_back_deg), links)

@@ -1,0 +1,162 @@
+"""The planner's invariants (§6-7, Appendix), batch = single runs, and the monitor's one path."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from sass import agent_from_spec, stack
+from sgm.figure import build_figure
+from sgm.planner import STRATEGIES, PlannerOptions, load_task, plan
+from sgm.planner.monitor import condition
+from sgm.posture import assess_posture
+
+AT, RM, PB = (STRATEGIES.index(s) for s in ("available_torque", "reducing_moment", "pull_back"))
+
+
+@pytest.fixture(scope="module")
+def batch(db):
+    """Two agents × two tasks of the sagittal figure, static mode (torques = the monitor's)."""
+    agents = stack([agent_from_spec("M50", db), agent_from_spec("F50", db)])
+    tasks = [load_task("lift-middle-shelf"), load_task("lift-top-shelf").with_(load_N=45.0)]
+    return plan(tasks, agents, mode="static")
+
+
+def test_batch_runs_every_member_to_an_end(batch):
+    assert len(batch) == 4
+    assert list(batch.agent) == ["M50", "M50", "F50", "F50"]
+    assert set(batch.status) <= {"reached", "aborted", "step_limit"}
+    assert (batch.status == "reached").sum() >= 2
+    for name in (
+        "t",
+        "q",
+        "qdot",
+        "hand",
+        "tau",
+        "tau_max",
+        "ratio",
+        "comfort",
+        "percent_capable",
+    ):
+        assert np.all(np.isfinite(getattr(batch, name))), name
+
+
+def test_available_torque_steps_stay_within_the_comfort_limit(batch):
+    at = batch.strategy == AT
+    assert at.sum() > 20
+    assert np.all(
+        batch.comfort[at] <= batch.comfort_level[:, None].repeat(at.shape[1], 1)[at] + 1e-9
+    )
+
+
+def test_stress_locked_joints_do_not_move_under_w1(batch):
+    """A joint at r ≥ stress_lock·cl before an Available Torque step keeps its angle (A.2.2)."""
+    lock = PlannerOptions().stress_lock * batch.comfort_level[:, None, None]
+    locked = batch.ratio[:, :-1] >= lock
+    at_next = (batch.strategy[:, 1:] == AT)[..., None]
+    moved = np.abs(np.diff(batch.q, axis=1)) > 1e-12
+    assert (locked & at_next).sum() > 0  # the case occurs
+    assert not np.any(locked & at_next & moved)
+
+
+def test_the_cone_holds_when_not_relaxed(batch):
+    """Available Torque steps move the hand within pe·80° of the goal direction (plus the
+    1° of slack allowed for the linear planning of a step)."""
+    d = np.diff(batch.hand, axis=1)
+    to_goal = batch.goal[:, None, :] - batch.hand[:, :-1]
+    cos = np.sum(d * to_goal, -1) / (
+        np.linalg.norm(d, axis=-1) * np.linalg.norm(to_goal, axis=-1) + 1e-15
+    )
+    angle = np.degrees(np.arccos(np.clip(cos, -1, 1)))
+    at = batch.strategy[:, 1:] == AT
+    half = batch.pe[:, None] * PlannerOptions().cone_max_deg
+    assert np.all(angle[at] <= np.broadcast_to(half, angle.shape)[at] + 1.0 + 1e-9)
+
+
+def test_pull_back_moves_the_hand_away_from_the_goal(batch):
+    dist = np.linalg.norm(batch.goal[:, None, :] - batch.hand, axis=-1)
+    pb = batch.strategy[:, 1:] == PB
+    assert pb.sum() > 5
+    assert np.all(np.diff(dist, axis=1)[pb] > 0)
+
+
+def test_batch_equals_single_runs(db, batch):
+    tasks = [load_task("lift-middle-shelf"), load_task("lift-top-shelf").with_(load_N=45.0)]
+    for i, (spec, task) in enumerate(
+        [("M50", tasks[0]), ("M50", tasks[1]), ("F50", tasks[0]), ("F50", tasks[1])]
+    ):
+        one = plan(task, agent_from_spec(spec, db), mode="static")
+        k = int(one.steps[0])
+        assert batch.steps[i] == k and batch.status[i] == one.status[0]
+        np.testing.assert_allclose(batch.q[i, : k + 1], one.q[0], atol=1e-9)
+        np.testing.assert_allclose(batch.t[i, : k + 1], one.t[0], atol=1e-9)
+        np.testing.assert_array_equal(batch.strategy[i, : k + 1], one.strategy[0])
+
+
+def test_a_step_has_the_torques_of_assess_posture(db, batch):
+    """One strength and torque path: the planner's recorded torques and τmax at a step equal
+    those of ``assess_posture`` (``sgm body torques``) at the same posture and load."""
+    fig = build_figure(agent_from_spec("F50", db), "sagittal")
+    for k in (0, 7, int(batch.steps[2])):
+        r = assess_posture(fig, batch.q[2, k], float(batch.load[2, k]))
+        np.testing.assert_allclose(batch.tau[2, k], r.tau, rtol=1e-12, atol=1e-9)
+        np.testing.assert_allclose(batch.tau_max[2, k], r.tau_max, rtol=1e-12)
+        np.testing.assert_allclose(batch.percent_capable[2, k], r.percent_capable, atol=1e-9)
+
+
+def test_monitor_comfort_is_the_largest_ratio(db):
+    fig = build_figure(agent_from_spec("M50", db), "sagittal")
+    q = fig.posture({"hip": 40, "lumbar": 20, "shoulder": 60, "elbow": 30})
+    c = condition(fig, q, 20.0, comfort_level=0.5, stress_lock=0.9, effectors=("grip",))
+    r = assess_posture(fig, q, 20.0)
+    np.testing.assert_allclose(c.ratio, r.ratio)
+    assert c.comfort == pytest.approx(r.ratio.max())
+    np.testing.assert_array_equal(c.locked, r.ratio >= 0.45)
+
+
+def test_dynamic_mode_respects_the_torque_limits_and_stops_at_the_goal(db):
+    """Rate control (eq. 3, 9-15): from rest to rest, |τ| within cl·τmax wherever the static
+    torque fits, and joint rates zero at both ends."""
+    r = plan(load_task("lift-bottom-shelf"), agent_from_spec("M50", db), mode="dynamic")
+    k = int(r.steps[0])
+    assert r.status[0] == "reached" and r.mode[0] == "dynamic"
+    np.testing.assert_allclose(r.qdot[0, 0], 0.0, atol=1e-12)
+    np.testing.assert_allclose(r.qdot[0, k], 0.0, atol=1e-12)
+    assert np.all(np.diff(r.t[0, : k + 1]) >= 0) and r.t[0, k] > 0.5
+    assert r.comfort[0, : k + 1].max() <= 0.5 + 1e-6
+    static = plan(load_task("lift-bottom-shelf"), agent_from_spec("M50", db), mode="static")
+    np.testing.assert_allclose(static.q, r.q)  # the same path, timed differently
+    assert not np.allclose(static.tau[0, : k + 1], r.tau[0, : k + 1])
+
+
+def test_auto_mode_follows_the_load(db):
+    """The paper: a light load is fast (dynamic), heavy loads are slow (static)."""
+    m50 = agent_from_spec("M50", db)
+    light = plan(load_task("lift-bottom-shelf"), m50, load_N=10.0, max_steps=1)
+    heavy = plan(load_task("lift-bottom-shelf"), m50, load_N=45.0, max_steps=1)
+    assert light.mode[0] == "dynamic" and heavy.mode[0] == "static"
+
+
+@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(
+    sex=st.sampled_from(["female", "male"]),
+    pct=st.floats(2, 98),
+    load=st.floats(0, 120),
+    pe=st.floats(0, 1),
+    cl=st.floats(0.1, 1.0),
+    goal_x=st.floats(0.0, 0.4),
+    goal_z=st.floats(0.3, 1.1),
+)
+def test_every_plan_ends_within_its_step_cap(db, sex, pct, load, pe, cl, goal_x, goal_z):
+    """Termination, proven over random agents, loads, goals, pe and cl: every plan returns a
+    status and a reason within the cap, with finite numbers only."""
+    task = load_task("lift-middle-shelf").with_(goal=(goal_x, goal_z), max_steps=40)
+    r = plan(task, agent_from_spec(f"{sex}:{pct}", db), load_N=load, pe=pe, comfort=cl)
+    assert r.status[0] in ("reached", "aborted", "step_limit")
+    assert r.steps[0] <= 40 and r.reason[0]
+    for name in ("t", "q", "tau", "tau_max", "ratio", "comfort", "hand"):
+        assert np.all(np.isfinite(getattr(r, name)))
+    if r.status[0] == "aborted":
+        assert any(w in r.reason[0] for w in ("reach", "strength", "comfort", "progress"))
