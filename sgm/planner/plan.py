@@ -357,7 +357,11 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
             )
             good[2:] = np.where(leaning, eased, good[2:])
         pick = np.argmax(good, axis=0)  # the first good candidate, in order of preference
-        ok_at = good[0] | good[1]
+        # a seated body that cannot rise yet leans first (Reducing Moment before Available
+        # Torque), or Available Torque would sit it back up
+        lean_first = np.where(good[2], 2, np.where(good[3], 3, pick))
+        pick = np.where(leaning, lean_first, pick)
+        ok_at = (good[0] | good[1]) & ~(leaning & (good[2] | good[3]))
         ok_rm = good[2] | good[3]
         choice = np.where(ok_at, AVAILABLE_TORQUE, np.where(ok_rm, REDUCING_MOMENT, PULL_BACK))
         choice = np.where(want_pb, PULL_BACK, choice)

@@ -1,0 +1,140 @@
+"""The paper's §9 results (Figures A1-A11) as scenario tests, in the paper's own terms.
+
+Each test names the figure and the sentence it checks. They run with the standard agents
+for which our strength data reproduce the behaviour (M50; F50 where the paper's agent is
+weaker than M50). The paper's own agent, ``paper1990`` (the M50 body with the upper-limb
+strengths of Figure 2), is weaker than the paper's lifts allow with our strength curves:
+those runs are strict expected failures, so the day they pass the suite says so
+(docs/algorithm.md, "What the paper's results become").
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sass import agent_from_spec
+from sgm.planner import STRATEGIES, load_task, plan
+
+PB = STRATEGIES.index("pull_back")
+RM = STRATEGIES.index("reducing_moment")
+AT = STRATEGIES.index("available_torque")
+
+
+def lift(db, spec, task, load, pe):
+    r = plan(load_task(task), agent_from_spec(spec, db), load_N=load, pe=pe)
+    return r, r.summary().iloc[0]
+
+
+@pytest.fixture(scope="module")
+def m50(db):
+    runs = {
+        "bottom10": ("lift-bottom-shelf", 10, 0.3),
+        "bottom20": ("lift-bottom-shelf", 20, 0.3),
+        "middle20": ("lift-middle-shelf", 20, 0.3),
+        "top30": ("lift-top-shelf", 30, 0.15),
+        "top45": ("lift-top-shelf", 45, 0.15),
+    }
+    return {k: lift(db, "M50", *v) for k, v in runs.items()}
+
+
+def test_a1_a3_light_load_is_fast_and_reaches_the_goal(m50):
+    """A2: "because the object is light, a fast motion is predicted and the solution
+    resembles a minimum time path"; A3: "the hand reaching the target goal"."""
+    r, s = m50["bottom10"]
+    assert s["status"] == "reached"
+    assert s["mode"] == "dynamic"  # light: the body's inertia matters, so dynamics is used
+    assert s["strategy_counts"]["pull_back"] == 0
+    # time-optimal within the torque limits: some joint rides its limit cl·τmax (eq. 15)
+    assert s["max_comfort"] == pytest.approx(0.5, abs=1e-6)
+    np.testing.assert_allclose(r.qdot[0, [0, s["steps"]]], 0.0, atol=1e-12)  # rest to rest
+
+
+def test_a4_a5_heavier_load_draws_the_hand_closer_and_is_rough(m50):
+    """A4: "The heavier weight draws the hand closer to the body. The paths are rough
+    because they are at the boundary of a solution determined by Available Torque and
+    Reducing Moment." A5 compares the 20 N and 10 N paths."""
+    r10, s10 = m50["bottom10"]
+    r20, s20 = m50["bottom20"]
+    assert s20["status"] == "reached"
+    reach = [r.hand[0, : s["steps"] + 1, 0].max() for r, s in ((r10, s10), (r20, s20))]
+    assert reach[1] < reach[0] - 0.005  # [m] the 20 N hand stays nearer the body
+    # rough: both strategies take turns along the path
+    assert s20["strategy_counts"]["reducing_moment"] > 0
+    assert s20["strategy_switches"] > 10
+
+
+def test_a6_middle_shelf_is_less_jagged_than_the_bottom_shelf(m50):
+    """A6: from the middle shelf "it started in a more comfortable position and as a result,
+    the motion is less jagged than the one in Figure A4 even though the task involves the
+    same load"."""
+    _, bottom = m50["bottom20"]
+    r, middle = m50["middle20"]
+    assert middle["status"] == "reached"
+    assert r.comfort[0, 0] < lift_start_comfort(m50["bottom20"][0])
+    assert middle["strategy_switches"] < bottom["strategy_switches"]
+
+
+def lift_start_comfort(r):
+    return r.comfort[0, 0]
+
+
+def test_a7_heavier_middle_lift_pulls_back_at_once_then_reaches(db):
+    """A7: with 30 N and pe = 0.15 "the body immediately executes Pull Back ... pulled back to
+    a region of high comfort and so the approach to the goal is smooth". F50 is the standard
+    agent this load stresses as it did the paper's figure."""
+    r, s = lift(db, "F50", "lift-middle-shelf", 30, 0.15)
+    assert s["first_pull_back_step"] == 1
+    assert s["status"] == "reached"
+    k = s["steps"]
+    # after the pull back, a comfortable approach: the last third of the path is goal-directed
+    tail = r.strategy[0, 1 + 2 * k // 3 : k + 1]
+    assert np.mean(tail == AT) > 0.5
+
+
+def test_a8_heavier_top_lift_pulls_back_more_and_deviates_more(m50):
+    """A8: the 45 N lift "has to pull back more because the object is much heavier ... there
+    is much shifting between strategies. The larger external force requires greater path
+    deviation"."""
+    _, s30 = m50["top30"]
+    _, s45 = m50["top45"]
+    assert s30["status"] == s45["status"] == "reached"
+    assert s45["strategy_counts"]["pull_back"] > s30["strategy_counts"]["pull_back"]
+    assert s45["strategy_switches"] > s30["strategy_switches"]
+    assert (
+        s45["path_length_m"] / s45["straight_line_m"]
+        > s30["path_length_m"] / s30["straight_line_m"]
+    )
+
+
+def test_a9_a11_rising_from_a_chair_leans_forward_then_stands(db):
+    """A9-A11: "a force trajectory represents its body weight. Figure A10 shows the body
+    leaning forward to balance his weight (a consequence of Reducing Moment) and to reach a
+    goal, the position of his upper torso when standing"."""
+    r = plan(load_task("rise-from-chair"), agent_from_spec("M50", db))
+    s = r.summary().iloc[0]
+    assert s["status"] == "reached"
+    k = s["steps"]
+    hip = r.joints.index("hip")
+    lumbar = r.joints.index("lumbar")
+    lean = np.degrees(r.q[0, : k + 1, hip] + r.q[0, : k + 1, lumbar])
+    peak = int(np.argmax(lean))
+    assert lean[peak] > lean[0] + 15  # the trunk leans forward ...
+    assert np.mean(r.strategy[0, 1 : peak + 1] == RM) > 0.5  # leaning is Reducing Moment
+    assert lean[k] < lean[peak] - 15  # ... and straightens again as the body stands
+    # while it leans the seat carries the body; standing, the feet carry it all
+    assert r.balance_margin_m[0, k] > 0
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="paper1990's upper limb (Figure 2 strengths) cannot hold these loads at cl = 0.5 "
+    "with our curves: it aborts (docs/algorithm.md)",
+)
+@pytest.mark.parametrize(
+    "task, load, pe",
+    [("lift-bottom-shelf", 10, 0.3), ("lift-middle-shelf", 20, 0.3), ("lift-top-shelf", 30, 0.15)],
+)
+def test_paper1990_agent_reaches_the_papers_goals(db, task, load, pe):
+    _, s = lift(db, "paper1990", task, load, pe)
+    assert s["status"] == "reached"
