@@ -58,7 +58,7 @@ def static_timing(q, hand, comfort, valid, tau, static_speed_m_s: float) -> Timi
     v = static_speed_m_s * np.maximum(1.0 - np.maximum(comfort[..., :-1], comfort[..., 1:]), 0.1)
     dt = np.maximum(ds / v, dsig / MAX_RAD_S)
     dt = np.where(valid[..., 1:], dt, 0.0)
-    t = np.concatenate([np.zeros_like(dt[..., :1]), np.cumsum(dt, axis=-1)], axis=-1)
+    t = np.concatenate([np.zeros((*dt.shape[:-1], 1)), np.cumsum(dt, axis=-1)], axis=-1)
     qdot = _rate(q, t)
     qddot = _rate(qdot, t)
     return Timing(t, qdot, qddot, tau)

@@ -1,0 +1,125 @@
+"""``sgm plan``: the three files, the exit codes, and one-line errors."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+from click.testing import CliRunner
+
+from cli.main import main
+
+
+def run(*args):
+    return CliRunner().invoke(main, list(args), catch_exceptions=False)
+
+
+def test_plan_writes_trajectory_summary_and_picture(tmp_path):
+    out = tmp_path / "out"
+    r = run("plan", "lift-top-shelf", "--agent", "M50", "--load", "30N", "--out", str(out))
+    assert r.exit_code == 0, r.output
+    assert "reached" in r.output
+    summary = json.loads((out / "summary.json").read_text())
+    for key in (
+        "status",
+        "reason",
+        "task",
+        "agent",
+        "load_N",
+        "pe",
+        "comfort_level",
+        "steps",
+        "duration_s",
+        "path_length_m",
+        "straight_line_m",
+        "max_comfort",
+        "strategy_counts",
+        "strategy_switches",
+        "first_pull_back_step",
+        "min_percent_capable",
+        "limiting_dof",
+        "compute_time_s",
+    ):
+        assert key in summary, key
+    assert summary["status"] == "reached" and summary["load_N"] == 30.0
+    assert set(summary["strategy_counts"]) == {
+        "available_torque",
+        "reducing_moment",
+        "pull_back",
+        "added_joints",
+    }
+    rows = list(csv.DictReader((out / "trajectory.csv").open()))
+    assert len(rows) == summary["steps"] + 1
+    head = rows[0].keys()
+    for col in ("step", "t", "strategy", "hand_x", "hand_y", "hand_z", "comfort"):
+        assert col in head
+    for dof in ("ankle", "knee", "hip", "lumbar", "shoulder", "elbow", "wrist"):
+        for pat in ("q_{}_deg", "tau_{}_Nm", "tau_max_{}_Nm", "ratio_{}"):
+            assert pat.format(dof) in head
+    assert rows[0]["strategy"] == "start" and float(rows[-1]["t"]) == summary["duration_s"]
+    assert (out / "path.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_json_summary_and_exit_3_when_not_reached(tmp_path):
+    r = run(
+        "plan",
+        "lift-bottom-shelf",
+        "--agent",
+        "F05",
+        "--load",
+        "20N",
+        "--json",
+        "--out",
+        str(tmp_path / "o"),
+    )
+    assert r.exit_code == 3
+    s = json.loads(r.output)
+    assert s["status"] == "aborted" and s["reason"]
+
+
+def test_overrides_reach_the_plan(tmp_path):
+    r = run(
+        "plan",
+        "lift-top-shelf",
+        "--agent",
+        "M50",
+        "--pe",
+        "0.1",
+        "--comfort",
+        "0.6",
+        "--hands",
+        "two",
+        "--static",
+        "--json",
+        "--out",
+        str(tmp_path / "o"),
+    )
+    s = json.loads(r.output)
+    assert (s["pe"], s["comfort_level"], s["mode"]) == (0.1, 0.6, "static")
+    rows = list(csv.DictReader((tmp_path / "o" / "trajectory.csv").open()))
+    assert "q_shoulder_l_deg" in rows[0]  # the two-handed figure
+
+
+def test_bad_input_is_one_line_and_exit_2(tmp_path):
+    cases = [
+        (["--pe", "1.5"], "--pe"),
+        (["--comfort", "0"], "--comfort"),
+        (["--load", "-3N"], "--load"),
+        (["--load", "heavy"], "--load"),
+        (["--agent", "X99"], "X99"),
+    ]
+    for extra, word in cases:
+        args = ["plan", "lift-top-shelf", "--agent", "M50", "--out", str(tmp_path / "o"), *extra]
+        r = CliRunner().invoke(main, args)
+        assert r.exit_code == 2, (extra, r.output)
+        assert word in r.output and "Traceback" not in r.output
+    r = CliRunner().invoke(main, ["plan", "nope", "--agent", "M50", "--out", str(tmp_path)])
+    assert r.exit_code == 2 and "not a shipped task" in r.output
+
+
+def test_unreachable_goal_names_the_task_field(tmp_path):
+    task = tmp_path / "far.toml"
+    task.write_text('figure = "sagittal"\n[goal]\nposition = [2.0, 2.5]\n[load]\nweight_N = 5\n')
+    r = CliRunner().invoke(main, ["plan", str(task), "--agent", "M50", "--out", str(tmp_path)])
+    assert r.exit_code == 2
+    assert "[goal] position" in r.output and "out of reach" in r.output
