@@ -21,25 +21,21 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
 from statistics import NormalDist
 
 import numpy as np
 from scipy.special import ndtr
 
-from .database import COMBOS, Curve, Database, MuscleGroup, load_database
-from .errors import AgentSpecError, RangeWarning, UnknownNameError
-from .interp import pchip
+from .database import Database, load_database
+from .errors import AgentSpecError, RangeWarning
+from .resolved import GroupSpec, ResolvedStrength, resolve_strength
 from .schema import AGE_GROUPS, HANDS, SEXES
 from .strength import (
-    G,
     body_size,
-    curve_shape,
-    grid_eval,
     passive_moment,
     sample_body,
-    size_moments,
-    velocity_factor,
 )
 
 _NORMAL = NormalDist()
@@ -240,101 +236,50 @@ class Agent:
         """
         db = self.db
         g = db.group(dof, direction)
-        gi = db.group_index(g)
-        dofs = tuple(dofs) if dofs is not None else db.dofs
-        col = {d: i for i, d in enumerate(dofs)}
-        q = np.asarray(q, dtype=float)
-        if q.shape[-1:] != (len(dofs),):
-            raise ValueError(f"q has shape {q.shape}; expected (..., {len(dofs)}) for {dofs}")
-        if dof not in col:
-            raise UnknownNameError("DOF of q", dof, dofs)
-        shape = np.broadcast_shapes(q.shape[:-1], self.shape)
-
-        def angle(d):
-            return np.broadcast_to(q[..., col[d]], shape) if d in col else np.zeros(shape)
-
-        lo, hi = db.rom[dof]
-        theta = angle(dof)
-        outside_rom = (theta < lo) | (theta > hi)
-        theta = np.clip(theta, lo, hi)
-        omega = 0.0 if qdot is None else g.sign * np.asarray(qdot, float)[..., col[dof]]
-        mean, sd, fv, extrapolated = self._population(g, theta, angle, omega, qdot, shape)
-        factor, nb_extrapolated = self._neighbour_factor(g, angle, shape)
-        posture = fv * factor * self._hand_factor(g, side, shape)
-        extrapolated = extrapolated | nb_extrapolated
-        person, mean, sd = self._person(g, mean, sd, shape)
-        capacity = np.broadcast_to(self.residual[..., gi] * self.multiplier[..., gi], shape)
-        if warn and np.any(outside_rom):
+        res = self.resolve_strength([g], dofs=dofs, side=side)
+        s = res(q, qdot)
+        if warn and np.any(s.outside_rom):
             warnings.warn(
                 f"{g.name}: an angle outside the range of motion of {dof} was clamped to it",
                 RangeWarning,
                 stacklevel=2,
             )
-        return Strength(
-            tau_max=person * posture * capacity,
-            mean=mean * posture,
-            sd=sd * posture,
-            extrapolated=np.asarray(extrapolated),
-            outside_rom=np.asarray(outside_rom),
-        )
+        return Strength(*(getattr(s, f)[..., 0] for f in Strength.__dataclass_fields__))
 
-    def _population(self, g: MuscleGroup, theta, angle, omega, qdot, shape):
-        """Mean and SD of the sex and age group's table at ``theta`` (curves: per unit m·g·h),
-        the velocity factor, and where the table was extrapolated beyond its measured angles."""
-        db = self.db
-        sex = np.broadcast_to(self.sex, shape)
-        age = np.broadcast_to(self.age_group, shape)
-        mean, sd, fv = np.zeros(shape), np.zeros(shape), np.ones(shape)
-        extrapolated = np.zeros(shape, dtype=bool)
-        for s, a in COMBOS:
-            mask = (sex == s) & (age == a)
-            if not mask.any():
-                continue
-            res = db.resolved[(g.name, s, a)]
-            m = res.model
-            if isinstance(m, Curve):
-                # outside the measured angles the shape is held flat at its edge value
-                th = np.clip(theta, m.lo, m.hi)
-                ext = th != theta
-                shp = curve_shape(th, m.c2, m.c3, m.shape == "gaussian")
-                mu, sig = m.c1 * shp, m.c1_sd * shp  # per unit m·g·h
-            else:
-                nb = angle(m.neighbour) if m.neighbour else 0.0
-                mu, ext = grid_eval(m.own, m.nb, m.tau, theta, nb)
-                sig, _ = grid_eval(m.own, m.nb, m.sd, theta, nb)
-            mean = np.where(mask, res.factor * mu, mean)
-            sd = np.where(mask, res.factor * sig, sd)
-            extrapolated = extrapolated | (ext & mask)
-            if res.velocity is not None and qdot is not None:
-                v = res.velocity
-                fv = np.where(mask, velocity_factor(omega, v.c4, v.c5, v.c6), fv)
-        return mean, sd, fv, extrapolated
+    def resolve_strength(
+        self,
+        groups: Sequence[GroupSpec] | None = None,
+        *,
+        dofs: Sequence[str] | None = None,
+        side: str = "right",
+    ) -> ResolvedStrength:
+        """The strength of several muscle groups, resolved once for evaluation at many postures.
 
-    def _person(self, g: MuscleGroup, mean, sd, shape):
-        """The agent's strength and the population mean and SD, in N·m at the posture's shape.
+        Everything that depends only on the agent and the groups (the serving tables of each
+        member's sex and age group, curve parameters, PCHIP slopes, handedness, body-size
+        moments, capacity, range of motion) is done here; the result maps ``q`` [rad] of shape
+        (..., n_dof) to a :class:`Strength` of arrays (..., n_groups), equal to
+        :meth:`strength` of each group. See :func:`sass.resolved.resolve_strength`.
 
-        Grids are absolute: ``τ + z·SD``. A curve's population varies in normalised strength
-        and in body size, independently: ``T = (c1 + Z₁·sd₁)·mgh``, so ``E[T] = c1·E[mgh]`` and
-        ``Var[T] = (c1² + sd₁²)(E[mgh]² + Var[mgh]) − c1²E[mgh]²``. An absolute-percentile agent
-        has ``T = E[T] + z·SD[T]`` (its normalised strength solved for its own m·g·h); a
-        normalised one ``(c1 + z·sd₁)·mgh``. Strength is floored at 0.1 % of the mean.
+        Parameters
+        ----------
+        groups
+            Database group indices, :class:`~sass.database.MuscleGroup` objects, ``(dof,
+            direction)`` pairs or names; None for every group in database order.
+        dofs
+            The DOF order of ``q`` (default: the database's DOFs).
+        side
+            ``"right"`` or ``"left"``: which limb, for handedness.
+
+        Examples
+        --------
+        >>> from sass import load_database
+        >>> m50 = load_database().agent("M50")
+        >>> s = m50.resolve_strength([("knee", "flexion"), ("knee", "extension")])
+        >>> s(np.zeros(7)).tau_max.shape
+        (2,)
         """
-        z = np.broadcast_to(self.strength_z, shape)
-        if not isinstance(self.db.resolved[(g.name, "M", "18-25")].model, Curve):
-            return np.maximum(mean + z * sd, 1e-3 * mean), mean, sd
-        db = self.db
-        sex = np.broadcast_to(self.sex, shape)
-        size_mean, size_var = (
-            np.where(sex == "F", size_moments(db.body["F"])[k], size_moments(db.body["M"])[k])
-            for k in (0, 1)
-        )
-        mgh = np.broadcast_to(self.mass_kg * G * self.stature_m, shape)
-        var = (mean**2 + sd**2) * (size_mean**2 + size_var) - (mean * size_mean) ** 2
-        pop_mean, pop_sd = mean * size_mean, np.sqrt(np.maximum(var, 0.0))
-        person = np.where(
-            np.broadcast_to(self.absolute, shape), pop_mean + z * pop_sd, (mean + z * sd) * mgh
-        )
-        return np.maximum(person, 1e-3 * pop_mean), pop_mean, pop_sd
+        return resolve_strength(self, groups, dofs=dofs, side=side)
 
     def tau_max(self, dof: str, direction: str, q, qdot=None, **kw) -> np.ndarray:
         """Maximum torque [N·m] of a muscle group in posture ``q``; see :meth:`strength`."""
@@ -349,24 +294,6 @@ class Agent:
             return np.zeros(q.shape[:-1])
         angles = {d: q[..., dofs.index(d)] if d in dofs else 0.0 for d in ("ankle", "knee", "hip")}
         return np.broadcast_to(passive_moment(terms, angles), q.shape[:-1])
-
-    def _neighbour_factor(self, g: MuscleGroup, angle, shape) -> tuple[np.ndarray, np.ndarray]:
-        """Product of the group's neighbour-angle factors, and where a neighbour was clamped."""
-        f, clamped = np.ones(shape), np.zeros(shape, dtype=bool)
-        for factor in self.db.neighbours.get(g.name, ()):
-            v, c = pchip(factor.angle, factor.factor, angle(factor.neighbour))
-            f, clamped = f * v, clamped | c
-        return f, clamped
-
-    def _hand_factor(self, g: MuscleGroup, side: str, shape) -> np.ndarray:
-        if side not in HANDS:
-            raise ValueError(f"side {side!r}; expected one of {', '.join(HANDS)}")
-        if not g.lateral:
-            return np.ones(shape)
-        k = 0 if side == "right" else 1
-        right = self.db.handedness.get((g.name, "right"), (1.0, 1.0))[k]
-        left = self.db.handedness.get((g.name, "left"), (1.0, 1.0))[k]
-        return np.broadcast_to(np.where(self.hand == "left", left, right), shape)
 
 
 # -- building agents --------------------------------------------------------------------

@@ -12,7 +12,7 @@ import math
 import os
 from collections import defaultdict
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -150,6 +150,13 @@ class Database:
         """(F [1/s], R [1/s], r) of the 3CC-r model for a group and sex."""
         key = (group.fatigue_region, sex)
         return self.fatigue.get(key) or self.fatigue[(group.fatigue_region, "any")]
+
+    @cached_property
+    def strength_tables(self):
+        """The resolved strength models as arrays (:class:`sass.resolved.StrengthTables`)."""
+        from .resolved import StrengthTables
+
+        return StrengthTables.from_database(self)
 
     def agent(self, spec: str | None = None, **kw):
         """An :class:`~sass.agent.Agent` from a spec string or keywords (see there)."""
