@@ -294,6 +294,15 @@ class ResolvedStrength:
             ``tau_max``, ``mean``, ``sd`` [N·m] and the ``extrapolated`` and ``outside_rom``
             masks, each of shape (..., n_groups), the last axis in the order of :attr:`groups`.
             Equal to :meth:`~sass.agent.Agent.strength` of each group.
+
+        Notes
+        -----
+        ``τmax = T · f_v(ω) · Π N_k(θ_k) · H · residual · multiplier`` (docs/sass.md). Grids are
+        absolute, ``T = τ + z·SD``. A curve's population varies in normalised strength and in
+        body size independently, ``T = (c1 + Z·c1_sd)·mgh``, so ``E[T] = c1·E[mgh]`` and
+        ``Var[T] = (c1² + c1_sd²)(E[mgh]² + Var[mgh]) − c1²E[mgh]²``; an absolute-percentile
+        member has ``T = E[T] + z·SD[T]``, a normalised one ``(c1 + z·c1_sd)·mgh``. Strength is
+        floored at 0.1 % of the mean.
         """
         from .agent import Strength
 

@@ -22,6 +22,11 @@ def curve_shape(theta, c2, c3, gaussian) -> np.ndarray:
     ``exp(−(c2 (θ − c3))² / 2)`` (the RBDL gymnast set, ``c2 = 1/width``). [-]
     """
     u = c2 * (theta - c3)
+    gaussian = np.asarray(gaussian)
+    if not gaussian.any():  # one shape only: evaluate only it (the same values)
+        return np.maximum(np.cos(u), 0.0)
+    if gaussian.all():
+        return np.exp(-0.5 * u * u)
     return np.where(gaussian, np.exp(-0.5 * u * u), np.maximum(np.cos(u), 0.0))
 
 
