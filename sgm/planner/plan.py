@@ -511,6 +511,9 @@ def _finish(
         joint_xyz=joint_xyz,
         points=tuple((p, int(fig.body.points[p][0])) for p in point_names),
         point_xyz=point_xyz,
+        seat_height_m=np.broadcast_to(
+            np.nan if fig.seat_height_m is None else fig.seat_height_m, (b,)
+        ).astype(float),
         compute_time_s=time.perf_counter() - clock0,
     )
 

@@ -48,6 +48,8 @@ class PlanResult:
     parent, joint_xyz, points, point_xyz
         The skeleton for drawing: each joint's parent (−1 on the foot), joint positions [m]
         (B, S+1, n, 3), the body points' names and links, and their positions (B, S+1, p, 3).
+    seat_height_m
+        Height of the seat surface [m] of a seated figure, NaN otherwise, (B,).
     compute_time_s
         Wall time of the whole batch [s].
     """
@@ -82,6 +84,7 @@ class PlanResult:
     joint_xyz: np.ndarray
     points: tuple[tuple[str, int], ...]
     point_xyz: np.ndarray
+    seat_height_m: np.ndarray
     compute_time_s: float
 
     def __post_init__(self) -> None:

@@ -38,8 +38,10 @@ def _skeleton(ax, r: PlanResult, i: int, k: int, colour: str, alpha: float, lw: 
             ax.plot(*np.array([j[parent], j[c]]).T, color=colour, alpha=alpha, lw=lw)
     for (name, link), xy in zip(r.points, p, strict=True):
         ax.plot(*np.array([j[link], xy]).T, color=colour, alpha=alpha, lw=lw)
-        if name == "head":
-            ax.add_patch(_circle(xy, 0.055, colour, alpha))
+        if name == "head":  # the vertex: the head's circle hangs below it, along the neck
+            up = xy - j[link]
+            up = up / max(float(np.hypot(*up)), 1e-9)
+            ax.add_patch(_circle(xy - 0.09 * up, 0.09, colour, alpha))
     ax.plot(*j.T, "o", color=colour, alpha=alpha, ms=2.5)
 
 
@@ -65,6 +67,22 @@ def _hand_path(ax, r: PlanResult, i: int, lw: float = 2.0, single_colour: str | 
     return xz
 
 
+def _seat(ax, r: PlanResult, i: int) -> None:
+    """A chair: the seat surface behind the knees at its height, and its legs."""
+    h = float(r.seat_height_m[i])
+    if not np.isfinite(h):
+        return
+    name = dict(r.points).get("seat")
+    seat_x = (
+        r.point_xyz[i, 0, [p for p, _ in r.points].index("seat"), 0] if name is not None else 0
+    )
+    x0, x1 = seat_x - 0.22, seat_x + 0.2
+    ax.plot([x0, x1], [h, h], color="0.35", lw=3, solid_capstyle="butt")
+    for x in (x0 + 0.02, x1 - 0.02):
+        ax.plot([x, x], [0, h], color="0.55", lw=1.5)
+    ax.plot([x0 + 0.02, x0 + 0.02], [h, h + 0.45], color="0.55", lw=1.5)
+
+
 def _frame(ax, r: PlanResult, members: Sequence[int]) -> None:
     pts = np.concatenate(
         [r.joint_xyz[i, : r.steps[i] + 1].reshape(-1, 3) for i in members]
@@ -72,6 +90,9 @@ def _frame(ax, r: PlanResult, members: Sequence[int]) -> None:
         + [r.goal[list(members)]]
     )
     lo, hi = pts[:, [0, 2]].min(0), pts[:, [0, 2]].max(0)
+    seats = [float(r.seat_height_m[i]) for i in members if np.isfinite(r.seat_height_m[i])]
+    if seats:  # the chair drawn behind the seat point
+        lo[0] = min(lo[0], float(r.point_xyz[members[0], 0, :, 0].min()) - 0.25)
     pad = 0.12
     ax.set_xlim(lo[0] - pad, hi[0] + pad)
     ax.set_ylim(0.0 - 0.03, hi[1] + pad)
@@ -81,6 +102,18 @@ def _frame(ax, r: PlanResult, members: Sequence[int]) -> None:
     ax.set_ylabel("z, height [m]")
     ax.grid(True, color="0.92", lw=0.6)
     ax.set_axisbelow(True)
+
+
+def _legend(ax, handles, ncol: int = 2) -> None:
+    """Below the drawing, so that it never hides the path or the goal."""
+    ax.legend(
+        handles=handles,
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.09),
+        ncol=ncol,
+        fontsize=8,
+        frameon=False,
+    )
 
 
 def _member_title(r: PlanResult, i: int) -> str:
@@ -95,9 +128,10 @@ def _member_title(r: PlanResult, i: int) -> str:
 def path_figure(r: PlanResult, member: int = 0, ghosts: int = 4) -> MplFigure:
     """The figure at its start and end, a few postures between, and the hand path coloured by
     strategy (the paper's Figures A2-A8)."""
-    fig = MplFigure(figsize=(6.4, 6.8), layout="constrained")
+    fig = MplFigure(figsize=(6.4, 7.6), layout="constrained")
     ax = fig.add_subplot()
     k = int(r.steps[member])
+    _seat(ax, r, member)
     for g in np.linspace(0, k, ghosts + 2)[1:-1].round().astype(int):
         _skeleton(ax, r, member, g, "0.65", 0.5, 1.0)
     _skeleton(ax, r, member, 0, "#2166ac", 0.9, 2.0)
@@ -111,7 +145,7 @@ def path_figure(r: PlanResult, member: int = 0, ghosts: int = 4) -> MplFigure:
         Line2D([], [], color="#b2182b", lw=2, label="end posture"),
         Line2D([], [], marker="*", ls="", ms=12, color="gold", mec="k", label="goal"),
     ] + [Line2D([], [], color=STRATEGY_COLOURS[s], lw=2, label=f"hand: {LABELS[s]}") for s in used]
-    ax.legend(handles=handles, loc="upper left", fontsize=8, framealpha=0.9)
+    _legend(ax, handles)
     ax.set_title(_member_title(r, member), fontsize=9)
     return fig
 
@@ -119,10 +153,11 @@ def path_figure(r: PlanResult, member: int = 0, ghosts: int = 4) -> MplFigure:
 def paths_overlay(results: Sequence[tuple[PlanResult, int, str]], title: str) -> MplFigure:
     """Hand paths of several plans over the start posture of the first (the paper's
     Figures A5, A7, A8: two loads compared). ``results`` holds (result, member, label)."""
-    fig = MplFigure(figsize=(6.4, 6.8), layout="constrained")
+    fig = MplFigure(figsize=(6.4, 7.6), layout="constrained")
     ax = fig.add_subplot()
     colours = ["#2166ac", "#b2182b", "#1b7837", "#762a83"]
     r0, m0, _ = results[0]
+    _seat(ax, r0, m0)
     _skeleton(ax, r0, m0, 0, "0.5", 0.8, 1.6)
     handles = []
     for (r, m, label), colour in zip(results, colours, strict=False):
@@ -146,6 +181,6 @@ def paths_overlay(results: Sequence[tuple[PlanResult, int, str]], title: str) ->
     ax.plot(*r0.goal[m0][[0, 2]], marker="*", ms=14, color="gold", mec="k", zorder=5)
     handles.append(Line2D([], [], marker="x", ls="", color="k", label="Pull Back steps"))
     _frame(ax, r0, [m for _, m, _ in results[:1]] + [])
-    ax.legend(handles=handles, loc="upper left", fontsize=8, framealpha=0.9)
+    _legend(ax, handles, ncol=1)
     ax.set_title(title, fontsize=10)
     return fig
