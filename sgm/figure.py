@@ -86,34 +86,46 @@ class Figure:
         names = np.array([g.name for g in self.agent.db.groups])
         return names[self.group_index]
 
+    @cached_property
+    def _resolved(self) -> tuple[tuple[np.ndarray, object], ...]:
+        """Per side of the body: the joints on it and their (negative, positive) groups'
+        strength, resolved once for this figure's agents (sass.resolved)."""
+        sides = {}
+        for i, j in enumerate(self.joints):
+            sides.setdefault("right" if j.side == "none" else j.side, []).append(i)
+        return tuple(
+            (
+                side,
+                np.array(rows),
+                self.agent.resolve_strength(self.group_index[rows].ravel().tolist(), side=side),
+            )
+            for side, rows in sides.items()
+        )
+
     def strength(self, q, qdot=None) -> JointStrengths:
         """Strength of both muscle groups of every joint at posture ``q`` [rad], (..., n, 2).
 
         Each joint's groups are evaluated from its own side of the body (handedness), at the
         neighbouring angles of that side, and multiplied by the number of limbs the joint
-        stands for. ``qdot`` [rad/s] (figure-joint order) selects the dynamic strength.
+        stands for. ``qdot`` [rad/s] (figure-joint order) selects the dynamic strength. The
+        strength tables are resolved once per figure, not once per call.
         """
-        agent, db = self.agent, self.agent.db
         q = np.asarray(q, dtype=float)
-        sides = {("right" if j.side == "none" else j.side) for j in self.joints}
-        q_side = {s: self.strength_q(q, s) for s in sides}
-        qd_side = {s: None if qdot is None else self.strength_q(qdot, s) for s in sides}
-        names = JointStrengths._fields
-        fields: list[list[np.ndarray]] = [[] for _ in names]
-        for i, j in enumerate(self.joints):
-            side = "right" if j.side == "none" else j.side
-            per_col = []
-            for gi in self.group_index[i]:
-                g = db.groups[gi]
-                per_col.append(
-                    agent.strength(
-                        g.dof, g.direction, q_side[side], qd_side[side], side=side, warn=False
-                    )
-                )
-            for f, name in zip(fields, names, strict=True):
-                pair = np.stack(np.broadcast_arrays(*(getattr(s_, name) for s_ in per_col)), -1)
-                f.append(pair * j.limbs if pair.dtype != bool else pair)
-        return JointStrengths(*(np.stack(f, -2) for f in fields))
+        limbs = np.array([j.limbs for j in self.joints], dtype=float)[:, None]
+        out: dict[str, np.ndarray] = {}
+        for side, rows, resolved in self._resolved:
+            s = resolved(
+                self.strength_q(q, side), None if qdot is None else self.strength_q(qdot, side)
+            )
+            for name in JointStrengths._fields:
+                v = np.asarray(getattr(s, name))
+                v = v.reshape(*v.shape[:-1], len(rows), 2)
+                if name not in out:
+                    out[name] = np.zeros((*v.shape[:-2], len(self.joints), 2), dtype=v.dtype)
+                out[name][..., rows, :] = v
+        for name in ("tau_max", "mean", "sd"):
+            out[name] = out[name] * limbs
+        return JointStrengths(**out)
 
     def tau_max(self, q, qdot=None) -> np.ndarray:
         """τmax [N·m] of both muscle groups of every joint, (..., n, 2); see :meth:`strength`."""

@@ -161,3 +161,23 @@ def test_seated_posture_puts_the_seat_at_the_height(db, height):
     assert upper[0] == pytest.approx(0.0, abs=1e-12)  # the trunk stays upright
     with pytest.raises(SgmError, match="out of reach"):
         seated_posture(fig, 2.0)
+
+
+def test_figure_strength_equals_the_group_by_group_loop(db):
+    """The resolved, all-groups-at-once path gives each group's Agent.strength exactly, on its
+    joint's side and times its limbs (two arms: handedness differs by side)."""
+    rng = np.random.default_rng(3)
+    for name in ("sagittal", "sagittal-two-hands", "seated"):
+        fig = build_figure(agent_from_spec("dancer", db), name)
+        q = rng.uniform(fig.body.lower, fig.body.upper, (6, len(fig.joints)))
+        both = fig.strength(q)
+        for i, j in enumerate(fig.joints):
+            side = "right" if j.side == "none" else j.side
+            for col, gi in enumerate(fig.group_index[i]):
+                g = db.groups[gi]
+                ref = fig.agent.strength(
+                    g.dof, g.direction, fig.strength_q(q, side), side=side, warn=False
+                )
+                np.testing.assert_allclose(both.tau_max[:, i, col], j.limbs * ref.tau_max)
+                np.testing.assert_allclose(both.sd[:, i, col], j.limbs * ref.sd)
+                np.testing.assert_array_equal(both.extrapolated[:, i, col], ref.extrapolated)

@@ -14,7 +14,7 @@ import numpy as np
 from sass.agent import percent_capable
 
 from ..figure import Figure, JointStrengths
-from ..kinematics import jacobian, point_position
+from ..kinematics import _point_jacobian, forward_kinematics, point_position
 from ..posture import required_torques, resisting, seat_force
 
 __all__ = ["STRATEGIES", "Condition", "condition", "hand_point"]
@@ -74,10 +74,16 @@ class Condition:
 
 
 def hand_point(fig: Figure, q, effectors: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
-    """Mean position [m] (..., 3) and mean linear Jacobian [m/rad] (..., 3, n) of the points."""
-    x = np.mean([point_position(fig.body, q, e) for e in effectors], axis=0)
-    jac = np.mean([jacobian(fig.body, q, e) for e in effectors], axis=0)
-    return x, jac
+    """Mean position [m] (..., 3) and mean linear Jacobian [m/rad] (..., 3, n) of the points,
+    from one forward-kinematics pass."""
+    frames = forward_kinematics(fig.body, q)
+    xs, jacs = [], []
+    for e in effectors:
+        link, offset = fig.body.points[e]
+        x, linear, _ = _point_jacobian(fig.body, frames, link, offset)
+        xs.append(x)
+        jacs.append(np.swapaxes(linear, -1, -2))
+    return np.mean(xs, axis=0), np.mean(jacs, axis=0)
 
 
 def ratios(tau: np.ndarray, tau_max: np.ndarray) -> np.ndarray:
