@@ -70,6 +70,10 @@ class PlannerOptions:
         A seated figure's seat carries weight while the seat point is within this height of
         the seat [m]: the soft tissue under the pelvis lets it rock forward a few cm without
         lifting off (a modelling choice; ``sgm body torques`` uses 1 mm for a held posture).
+    keep_balance
+        Refuse a goal-directed step that moves the centre of mass out over the edge of the
+        feet (while no seat carries the body): the paper's figure had no balance, but a
+        person does not lean back past the heels to lift.
     cone_slack_deg
         How far past the cone a realised step may turn [deg] (the step is planned linearly).
     relaxed_cone_deg
@@ -94,6 +98,7 @@ class PlannerOptions:
     damping: float = 0.02
     moment_measure: str = "limiting"
     seat_contact_m: float = 0.03
+    keep_balance: bool = True
     cone_slack_deg: float = 1.0
     relaxed_cone_deg: float = 80.0
 
@@ -291,6 +296,7 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
     since_best = np.zeros(b, dtype=int)
     max_steps = int(cap.max())
     max_joint = np.radians(opt.max_joint_step_deg)
+    support = (fig.support_x[..., 0], fig.support_x[..., 1])
     slack = np.radians(opt.cone_slack_deg)
 
     for k in range(max_steps):
@@ -350,6 +356,13 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
         good = (
             fits & closer & (cc.comfort <= np.stack([cl - 1e-12, cl - 1e-12, rm_limit, rm_limit]))
         )
+        if opt.keep_balance:
+            # the centre of mass stays over the feet (or the seat carries), or at least does
+            # not move further out
+            margin = balance(body, qc, support).margin_m
+            now = balance(body, q, support).margin_m
+            steady = (margin >= 0) | (margin >= now) | (cc.seat_N > 0)
+            good &= steady
         if leaning.any():
             lean = monitor(qc[2:], load, seat_N=np.zeros(b), with_jacobian=False)
             eased = (
