@@ -29,6 +29,7 @@ from sgm.kinematics import (
     _matvec,
     _motion_subspace,
     _resolve_point,
+    _world_axes,
     _world_point,
     forward_kinematics,
 )
@@ -37,6 +38,7 @@ __all__ = [
     "GRAVITY",
     "bias_forces",
     "gravity_torques",
+    "holding_torques",
     "inverse_dynamics",
     "mass_matrix",
     "static_torques",
@@ -188,11 +190,38 @@ def bias_forces(
     return inverse_dynamics(body, q, qdot, np.zeros_like(qdot), gravity)
 
 
+def holding_torques(
+    body: Body,
+    q: ArrayLike,
+    gravity: ArrayLike = GRAVITY,
+    f_ext: Sequence[ExternalForce] | None = None,
+) -> np.ndarray:
+    """Torques that hold a posture still against gravity and external loads, (..., n) [N m].
+
+    Equal to ``inverse_dynamics(body, q, 0, 0, gravity, f_ext)`` but cheaper: with no motion
+    each joint carries only the moment, about its axis, of the weights and loads beyond it,
+    ``τ_i = −a_i · Σ_{k beyond i} (c_k − p_i) × F_k`` (one forward-kinematics pass and two
+    sums over the subtree matrix).
+    """
+    q = _joint_array(body, q, "q")
+    frames = forward_kinematics(body, q)
+    gravity = np.asarray(gravity, dtype=float)
+    weight = body.mass[..., None] * gravity[..., None, :]  # (..., n, 3)
+    coms = _link_coms(body, frames)
+    # spatial force (force; moment about the world origin) per link, loads added on their link
+    weight = np.broadcast_to(weight, coms.shape)
+    wrench = np.concatenate((weight, _cross(coms, weight)), axis=-1)
+    for link, w in _external_wrenches(body, frames, f_ext or ()):
+        wrench[..., link, :] += w
+    beyond = body.support.T.astype(float) @ wrench  # (..., n, 6): sums over each subtree
+    force, moment = beyond[..., :3], beyond[..., 3:]
+    about_joint = moment - _cross(frames.p, force)
+    return -np.einsum("...na,...na->...n", _world_axes(body, frames), about_joint)
+
+
 def gravity_torques(body: Body, q: ArrayLike, gravity: ArrayLike = GRAVITY) -> np.ndarray:
     """Torques ``g(q)`` the joints must produce to hold the posture still, (..., n) [N m]."""
-    q = _joint_array(body, q, "q")
-    zero = np.zeros_like(q)
-    return inverse_dynamics(body, q, zero, zero, gravity)
+    return holding_torques(body, q, gravity)
 
 
 def static_torques(
@@ -224,8 +253,6 @@ def static_torques(
     ndarray, shape (..., n)
         ``g(q) - J^T F`` [N m].
     """
-    q = _joint_array(body, q, "q")
-    zero = np.zeros_like(q)
     load = (point, force) if isinstance(point, str) else (*point, force)
     g = gravity if include_gravity else np.zeros(3)
-    return inverse_dynamics(body, q, zero, zero, g, f_ext=[load])
+    return holding_torques(body, q, g, f_ext=[load])

@@ -16,7 +16,7 @@ import numpy as np
 
 from sass.agent import percent_capable
 
-from .dynamics import GRAVITY, inverse_dynamics
+from .dynamics import GRAVITY, holding_torques, inverse_dynamics
 from .figure import Figure
 from .kinematics import balance, point_position
 
@@ -132,13 +132,15 @@ def required_torques(
     """
     body = fig.body
     q = np.asarray(q, dtype=float)
-    zero = np.zeros(np.broadcast_shapes(q.shape, (*body.batch_shape, body.n_dof)))
-    qdot = zero if qdot is None else qdot
-    qddot = zero if qddot is None else qddot
     share = np.asarray(load_N, dtype=float) / len(fig.end_effectors)
     f_ext = [(e, -share[..., None] * UP) for e in fig.end_effectors]
     if fig.seat is not None:
         f_ext.append((fig.seat, np.asarray(seat_force_N, dtype=float)[..., None] * UP))
+    if qdot is None and qddot is None:
+        return holding_torques(body, q, f_ext=f_ext)
+    zero = np.zeros(np.broadcast_shapes(q.shape, (*body.batch_shape, body.n_dof)))
+    qdot = zero if qdot is None else qdot
+    qddot = zero if qddot is None else qddot
     return inverse_dynamics(body, q, qdot, qddot, f_ext=f_ext)
 
 

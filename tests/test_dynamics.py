@@ -289,3 +289,23 @@ def test_matches_pinocchio(crosscheck, quantity):
     assert ours[quantity].shape[:2] == (N_CONFIGS // N_BODIES, N_BODIES)
     difference = np.abs(ours[quantity] - theirs[quantity]).max()
     assert difference < TOL, f"{quantity}: max |ours - pinocchio| = {difference:.3e}"
+
+
+def test_holding_torques_equal_inverse_dynamics_at_rest():
+    """The static shortcut (subtree moments) is RNEA with zero rates, loads included."""
+    from sass import agent_from_spec
+    from sgm.dynamics import holding_torques
+    from sgm.figure import build_figure
+
+    rng = np.random.default_rng(7)
+    for name in ("sagittal", "sagittal-two-hands", "seated"):
+        fig = build_figure(agent_from_spec("F05"), name)
+        q = rng.uniform(fig.body.lower, fig.body.upper, (40, len(fig.joints)))
+        loads = [(e, rng.normal(size=(40, 3)) * 30) for e in fig.body.points]
+        zero = np.zeros_like(q)
+        np.testing.assert_allclose(
+            holding_torques(fig.body, q, f_ext=loads),
+            inverse_dynamics(fig.body, q, zero, zero, f_ext=loads),
+            rtol=1e-12,
+            atol=1e-9,
+        )
