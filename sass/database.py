@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 from collections import defaultdict
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
@@ -18,13 +19,15 @@ from typing import Any
 
 import numpy as np
 
-from .errors import Problem, UnknownNameError, WorkbookError
+from .errors import NumberError, Problem, UnknownNameError, WorkbookError
 from .figure import parse_figures
+from .numbers import SPEC_BOUNDS, parse_number
 from .paths import default_data_dir
 from .schema import AGE_GROUPS, SEXES, WORKBOOKS
 from .strength import size_moments
 from .workbook import Table, read_workbook
 
+AGENT_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*")  # a name --agent can carry as is
 COMBOS = tuple((s, a) for s in SEXES for a in AGE_GROUPS)  # every (sex, age group) an agent has
 
 
@@ -773,22 +776,25 @@ class _Builder:
             )
         out = {}
         for table, i, r in self.rows(G, "agents"):
-            for c in ("percentile", "stature_percentile", "strength_percentile"):
-                v = r.get(c)
-                if v is not None and not 0 < v < 100:
-                    self.bad(table, i, c, f"percentile {v:g} is outside (0, 100)")
+            if not AGENT_NAME.fullmatch(r["name"]):
+                self.bad(
+                    table,
+                    i,
+                    "name",
+                    f"agent name {r['name']!r} cannot be typed in --agent; expected letters, "
+                    "digits, '_', '-' or '.' (no ',', ':', '=' or spaces)",
+                )
+                continue
             mult = {}
             for head, g in mult_cols.items():
                 v = r[head]
                 if v is None:
                     continue
                 try:
-                    v = float(v)
-                except (TypeError, ValueError):
-                    self.bad(table, i, head, f"{v!r} is not a number; expected a multiplier > 0")
+                    v = parse_number(v, head, SPEC_BOUNDS["multiplier"])
+                except NumberError as exc:
+                    self.bad(table, i, head, str(exc))
                     continue
-                if not (math.isfinite(v) and v > 0):
-                    self.bad(table, i, head, f"{v:g}; expected a finite multiplier > 0")
                 mult[g] = v
             if r["name"] in out:
                 self.bad(table, i, "name", f"agent {r['name']!r} is defined twice")

@@ -51,6 +51,20 @@ class AgentSpecError(ValueError, SassError):
     """An agent specification such as ``female:5,age=55-65`` could not be understood."""
 
 
+class NumberError(ValueError, SassError):
+    """Text that is not a finite number within its bounds (see :mod:`sass.numbers`)."""
+
+    def __init__(self, what: str, text: object, expected: str, problem: str = "is not valid"):
+        self.what, self.text, self.expected, self.problem = what, text, expected, problem
+        super().__init__(what, text, expected, problem)
+
+    def __str__(self) -> str:
+        return f"{self.what} {self.text!r} {self.problem}; expected {self.expected}"
+
+    def __reduce__(self):
+        return (type(self), (self.what, self.text, self.expected, self.problem))
+
+
 class UnknownNameError(KeyError, SassError):
     """A DOF, muscle group, agent or dataset name that the database does not define."""
 

@@ -7,7 +7,10 @@ quantity kind (which fixes the units its header may carry) and its bounds. Cross
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+
+from .numbers import PERCENTILE
 
 SEXES = ("M", "F")
 AGE_GROUPS = ("18-25", "55-65", ">65")
@@ -19,7 +22,9 @@ class Column:
     """One column of a sheet.
 
     ``kind`` is a quantity kind of :data:`sass.units.UNITS`, or ``"text"``. ``required`` says
-    the column must exist; ``blank`` that its cells may be empty.
+    the column must exist; ``blank`` that its cells may be empty. Every numeric column has
+    physically plausible bounds ``lo``/``hi`` in SI units (``positive``: > 0; ``integer``: a
+    whole number), so a typo such as ``1e300`` is an error at its cell.
     """
 
     name: str
@@ -31,6 +36,7 @@ class Column:
     choices: tuple[str, ...] | None = None
     lo: float | None = None
     hi: float | None = None
+    integer: bool = False
 
 
 def text(name: str, *, choices: tuple[str, ...] | None = None, **kw) -> Column:
@@ -47,12 +53,37 @@ NOTE = text("note", required=False, blank=True)
 
 @dataclass(frozen=True)
 class Sheet:
+    """One table. ``key``: the columns that identify a row; two rows with one key are an
+    error that names both (the whole row, when ``key`` is empty, so an exact copy is caught)."""
+
     name: str
     columns: tuple[Column, ...]
     sourced: bool = True  # every data row names a source key
+    key: tuple[str, ...] = ()
+
+    def key_columns(self) -> tuple[str, ...]:
+        if self.key:
+            return self.key
+        return tuple(c.name for c in self.columns if c.name not in ("source", "note"))
 
     def column(self, name: str) -> Column:
         return next(c for c in self.columns if c.name == name)
+
+
+TURN = 2 * math.pi  # an angle of a joint or a curve peak lies in [-360, 360] deg
+PCT_LO, PCT_HI = PERCENTILE.lo, PERCENTILE.hi  # percentiles strictly inside (0, 100)
+
+
+def angle(name: str, **kw) -> Column:
+    return num(name, "angle", lo=-TURN, hi=TURN, **kw)
+
+
+def ratio(name: str, lo: float, hi: float, **kw) -> Column:
+    return num(name, "ratio", lo=lo, hi=hi, **kw)
+
+
+def percentile(name: str, **kw) -> Column:
+    return num(name, "percent", lo=PCT_LO, hi=PCT_HI, **kw)
 
 
 SOURCES = Sheet(
@@ -67,10 +98,17 @@ SOURCES = Sheet(
         text("read_from", required=False, blank=True),
     ),
     sourced=False,
+    key=("key",),
 )
 
+OPT = {"required": False, "blank": True}
+
 STRENGTH = (
-    Sheet("dofs", (text("dof"), text("positive_motion"), text("description"), SOURCE, NOTE)),
+    Sheet(
+        "dofs",
+        (text("dof"), text("positive_motion"), text("description"), SOURCE, NOTE),
+        key=("dof",),
+    ),
     Sheet(
         "muscle_groups",
         (
@@ -83,6 +121,7 @@ STRENGTH = (
             SOURCE,
             NOTE,
         ),
+        key=("dof", "direction"),
     ),
     Sheet(
         "curves",
@@ -92,25 +131,27 @@ STRENGTH = (
             text("sex", choices=(*SEXES, "any")),
             text("age_group", choices=(*AGE_GROUPS, "any")),
             text("shape", choices=("cosine", "gaussian")),
-            num("c1", "mgh", positive=True),
-            num("c1_sd", "mgh", nonnegative=True),
-            num("c2", "inverse_angle", positive=True),
-            num("c2_sd", "inverse_angle", nonnegative=True, required=False, blank=True),
-            num("c3", "angle"),
-            num("c3_sd", "angle", nonnegative=True, required=False, blank=True),
-            num("c4", "angular_velocity", positive=True),
-            num("c4_sd", "angular_velocity", nonnegative=True, required=False, blank=True),
-            num("c5", "angular_velocity", positive=True),
-            num("c5_sd", "angular_velocity", nonnegative=True, required=False, blank=True),
-            num("c6", "ratio", nonnegative=True),
-            num("c6_sd", "ratio", nonnegative=True, required=False, blank=True),
-            num("measured_lo", "angle", required=False, blank=True),
-            num("measured_hi", "angle", required=False, blank=True),
-            text("model", required=False, blank=True),
+            # c1 is strength per unit m·g·h: the strongest shipped group is below 0.5
+            num("c1", "mgh", positive=True, hi=2.0),
+            num("c1_sd", "mgh", nonnegative=True, hi=1.0),
+            num("c2", "inverse_angle", positive=True, hi=20.0),
+            num("c2_sd", "inverse_angle", nonnegative=True, hi=20.0, **OPT),
+            angle("c3"),
+            num("c3_sd", "angle", nonnegative=True, hi=TURN, **OPT),
+            num("c4", "angular_velocity", positive=True, hi=50.0),
+            num("c4_sd", "angular_velocity", nonnegative=True, hi=50.0, **OPT),
+            num("c5", "angular_velocity", positive=True, hi=50.0),
+            num("c5_sd", "angular_velocity", nonnegative=True, hi=50.0, **OPT),
+            ratio("c6", 0.0, 10.0),
+            ratio("c6_sd", 0.0, 10.0, **OPT),
+            angle("measured_lo", **OPT),
+            angle("measured_hi", **OPT),
+            text("model", **OPT),
             SOURCE,
-            text("shape_source", required=False, blank=True),
+            text("shape_source", **OPT),
             NOTE,
         ),
+        key=("dof", "direction", "sex", "age_group", "model"),
     ),
     Sheet(
         "grids",
@@ -120,14 +161,24 @@ STRENGTH = (
             text("direction"),
             text("sex", choices=(*SEXES, "any")),
             text("age_group", choices=(*AGE_GROUPS, "any")),
-            num("angle", "angle"),
+            angle("angle"),
             text("neighbour", blank=True),
-            num("neighbour_angle", "angle", blank=True),
-            num("tau", "torque", positive=True),
-            num("sd", "torque", blank=True, nonnegative=True),
-            num("cv", "ratio", blank=True, nonnegative=True, required=False),
+            angle("neighbour_angle", blank=True),
+            num("tau", "torque", positive=True, hi=2000.0),
+            num("sd", "torque", blank=True, nonnegative=True, hi=2000.0),
+            ratio("cv", 0.0, 5.0, **OPT),
             SOURCE,
             NOTE,
+        ),
+        key=(
+            "table",
+            "dof",
+            "direction",
+            "sex",
+            "age_group",
+            "angle",
+            "neighbour",
+            "neighbour_angle",
         ),
     ),
     Sheet(
@@ -136,21 +187,23 @@ STRENGTH = (
             text("dof"),
             text("direction"),
             text("neighbour"),
-            num("neighbour_angle", "angle"),
-            num("factor", "ratio", positive=True),
+            angle("neighbour_angle"),
+            num("factor", "ratio", positive=True, hi=10.0),
             SOURCE,
             NOTE,
         ),
+        key=("dof", "direction", "neighbour", "neighbour_angle"),
     ),
     Sheet(
         "sex_factors",
         (
             text("dof"),
             text("direction"),
-            num("female_to_male", "ratio", positive=True),
+            num("female_to_male", "ratio", positive=True, hi=5.0),
             SOURCE,
             NOTE,
         ),
+        key=("dof", "direction"),
     ),
     Sheet(
         "age_factors",
@@ -159,10 +212,11 @@ STRENGTH = (
             text("direction"),
             text("sex", choices=SEXES),
             text("age_group", choices=AGE_GROUPS),
-            num("factor", "ratio", positive=True),
+            num("factor", "ratio", positive=True, hi=5.0),
             SOURCE,
             NOTE,
         ),
+        key=("dof", "direction", "sex", "age_group"),
     ),
     Sheet(
         "handedness",
@@ -170,11 +224,12 @@ STRENGTH = (
             text("dof"),
             text("direction"),
             text("handedness", choices=HANDS),
-            num("right", "ratio", positive=True),
-            num("left", "ratio", positive=True),
+            num("right", "ratio", positive=True, hi=5.0),
+            num("left", "ratio", positive=True, hi=5.0),
             SOURCE,
             NOTE,
         ),
+        key=("dof", "direction", "handedness"),
     ),
     Sheet(
         "passive",
@@ -182,32 +237,35 @@ STRENGTH = (
             text("dof"),
             text("term", choices=("exp", "const")),
             text("sign", choices=("+", "-")),
-            num("a0", "ratio", blank=True),
-            num("ankle_coef", "inverse_angle", blank=True),
-            num("knee_coef", "inverse_angle", blank=True),
-            num("hip_coef", "inverse_angle", blank=True),
-            num("value", "torque", blank=True),
+            # exp(a0 + Σ coef·angle) stays finite over any angle in [-360, 360] deg
+            ratio("a0", -50.0, 50.0, blank=True),
+            num("ankle_coef", "inverse_angle", lo=-100.0, hi=100.0, blank=True),
+            num("knee_coef", "inverse_angle", lo=-100.0, hi=100.0, blank=True),
+            num("hip_coef", "inverse_angle", lo=-100.0, hi=100.0, blank=True),
+            num("value", "torque", lo=-2000.0, hi=2000.0, blank=True),
             SOURCE,
             NOTE,
         ),
+        # a DOF may have two exp terms of one sign: only an exact copy of a row is refused
     ),
     Sheet(
         "paper1990",
         (
             text("joint"),
             text("motion"),
-            num("shoulder_x", "angle", blank=True),
-            num("shoulder_y", "angle", blank=True),
-            num("shoulder_z", "angle", blank=True),
-            num("elbow_y", "angle", blank=True),
-            num("wrist_x", "angle", blank=True),
-            num("wrist_y", "angle", blank=True),
-            num("wrist_z", "angle", blank=True),
-            num("strength", "torque", positive=True),
-            num("percentile", "percent", lo=0, hi=100),
+            angle("shoulder_x", blank=True),
+            angle("shoulder_y", blank=True),
+            angle("shoulder_z", blank=True),
+            angle("elbow_y", blank=True),
+            angle("wrist_x", blank=True),
+            angle("wrist_y", blank=True),
+            angle("wrist_z", blank=True),
+            num("strength", "torque", positive=True, hi=2000.0),
+            percentile("percentile"),
             SOURCE,
             NOTE,
         ),
+        key=("joint", "motion"),
     ),
     SOURCES,
 )
@@ -218,9 +276,9 @@ ANTHROPOMETRY = (
         (
             text("population"),
             text("sex", choices=SEXES),
-            num("n", "count", positive=True),
+            num("n", "count", positive=True, integer=True, hi=1e7),
             num("stature_mean", "length", positive=True, lo=0.5, hi=2.6),
-            num("stature_sd", "length", positive=True, hi=0.5),
+            num("stature_sd", "length", positive=True, hi=0.3),
             num("stature_p5", "length", positive=True, lo=0.5, hi=2.6),
             num("stature_p50", "length", positive=True, lo=0.5, hi=2.6),
             num("stature_p95", "length", positive=True, lo=0.5, hi=2.6),
@@ -229,10 +287,12 @@ ANTHROPOMETRY = (
             num("mass_p5", "mass", positive=True, lo=10.0, hi=300.0),
             num("mass_p50", "mass", positive=True, lo=10.0, hi=300.0),
             num("mass_p95", "mass", positive=True, lo=10.0, hi=300.0),
-            num("r_stature_ln_mass", "ratio", required=False, blank=True, lo=-1.0, hi=1.0),
+            # |r| = 1 would make the bivariate body-size model singular
+            ratio("r_stature_ln_mass", -0.99, 0.99, **OPT),
             SOURCE,
             NOTE,
         ),
+        key=("sex",),
     ),
     Sheet(
         "segment_lengths",
@@ -243,6 +303,7 @@ ANTHROPOMETRY = (
             SOURCE,
             NOTE,
         ),
+        key=("measure", "sex"),
     ),
     Sheet(
         "segment_inertia",
@@ -253,25 +314,27 @@ ANTHROPOMETRY = (
             text("sex", choices=SEXES),
             num("mass", "percent", positive=True, hi=100),
             num("com", "percent", nonnegative=True, hi=100),
-            num("length", "length", positive=True),
+            num("length", "length", positive=True, hi=1.5),
             num("r_sag", "percent", positive=True, hi=100),
             num("r_trans", "percent", positive=True, hi=100),
             num("r_long", "percent", positive=True, hi=100),
             SOURCE,
             NOTE,
         ),
+        key=("segment", "sex"),
     ),
     Sheet(
         "rom",
         (
             text("dof"),
-            num("lower", "angle"),
-            num("upper", "angle"),
-            num("nwb_lower", "angle", required=False, blank=True),
-            num("nwb_upper", "angle", required=False, blank=True),
+            angle("lower"),
+            angle("upper"),
+            angle("nwb_lower", **OPT),
+            angle("nwb_upper", **OPT),
             SOURCE,
             NOTE,
         ),
+        key=("dof",),
     ),
     Sheet(
         "reference_subjects",
@@ -282,6 +345,7 @@ ANTHROPOMETRY = (
             SOURCE,
             NOTE,
         ),
+        key=("sex",),
     ),
     SOURCES,
 )
@@ -292,23 +356,25 @@ FATIGUE = (
         (
             text("region"),
             text("sex", choices=(*SEXES, "any")),
-            num("F", "rate", positive=True),
-            num("R", "rate", positive=True),
-            num("r", "ratio", positive=True, blank=True),
+            num("F", "rate", positive=True, hi=10.0),
+            num("R", "rate", positive=True, hi=10.0),
+            num("r", "ratio", positive=True, blank=True, hi=1000.0),
             SOURCE,
             NOTE,
         ),
+        key=("region", "sex"),
     ),
     Sheet(
         "endurance",
         (
             text("region"),
-            num("b0", "time", positive=True),
-            num("b1", "ratio"),
-            num("r2", "ratio", lo=0, hi=1),
+            num("b0", "time", positive=True, hi=1e5),
+            ratio("b1", -100.0, 100.0),
+            ratio("r2", 0.0, 1.0),
             SOURCE,
             NOTE,
         ),
+        key=("region",),
     ),
     SOURCES,
 )
@@ -319,15 +385,16 @@ AGENTS = (
         (
             text("name"),
             text("sex", choices=SEXES),
-            num("percentile", "percent"),
-            num("stature_percentile", "percent", required=False, blank=True),
-            num("strength_percentile", "percent", required=False, blank=True),
+            percentile("percentile"),
+            percentile("stature_percentile", **OPT),
+            percentile("strength_percentile", **OPT),
             text("age_group", choices=AGE_GROUPS),
             text("hand", choices=HANDS),
-            num("fatigue", "ratio", lo=0, hi=1),
+            ratio("fatigue", 0.0, 1.0),
             SOURCE,
             NOTE,
         ),
+        key=("name",),
     ),
     SOURCES,
 )
@@ -343,6 +410,7 @@ FIGURES = (
             SOURCE,
             NOTE,
         ),
+        key=("figure",),
     ),
     Sheet(
         "landmarks",
@@ -352,10 +420,11 @@ FIGURES = (
             text("relative_to"),
             text("measure"),
             text("axis", choices=("x", "y", "z")),
-            num("scale", "ratio"),
+            ratio("scale", -3.0, 3.0),  # times a body measure: a landmark is within the body
             SOURCE,
             NOTE,
         ),
+        key=("figure", "landmark"),
     ),
     Sheet(
         "links",
@@ -365,14 +434,15 @@ FIGURES = (
             text("parent"),
             text("strength_dof"),
             text("side", choices=("right", "left", "none")),
-            num("limbs", "count", positive=True),
-            num("axis_x", "ratio"),
-            num("axis_y", "ratio"),
-            num("axis_z", "ratio"),
+            num("limbs", "count", positive=True, integer=True, hi=4),
+            ratio("axis_x", -1.0, 1.0),
+            ratio("axis_y", -1.0, 1.0),
+            ratio("axis_z", -1.0, 1.0),
             text("at"),
             SOURCE,
             NOTE,
         ),
+        key=("figure", "joint"),
     ),
     Sheet(
         "masses",
@@ -380,21 +450,23 @@ FIGURES = (
             text("figure"),
             text("joint"),
             text("segment"),
-            num("count", "count", positive=True),
+            num("count", "count", positive=True, integer=True, hi=4),
             text("origin"),
             text("end"),
             SOURCE,
             NOTE,
         ),
+        key=("figure", "segment", "origin", "end"),
     ),
     Sheet(
         "points",
         (text("figure"), text("point"), text("joint"), text("landmark"), SOURCE, NOTE),
+        key=("figure", "point"),
     ),
     SOURCES,
 )
 
-#: Workbook file name to its sheets. Every shipped data set has exactly these four files.
+#: Workbook file name to its sheets. Every data set has exactly these five files.
 WORKBOOKS: dict[str, tuple[Sheet, ...]] = {
     "strength.xlsx": STRENGTH,
     "anthropometry.xlsx": ANTHROPOMETRY,

@@ -68,11 +68,13 @@ def test_unsorted_grid_axis(data_copy):
 
 
 def test_duplicate_grid_point(data_copy):
+    """A second grid row at the same point is a duplicate key: both rows are named."""
+    first = find_row(data_copy, "strength.xlsx", "grids", angle_deg=-70)
     edit(data_copy, "strength.xlsx", "grids", {"F5": -70.0})
-    assert (
-        "strength.xlsx!grids!F5: duplicate grid point -70 deg; expected each angle once"
-        in problems(data_copy)
-    )
+    (found,) = [p for p in problems(data_copy) if "second row" in p]
+    assert found.startswith("strength.xlsx!grids!F5: row 5 is a second row with ")
+    assert "angle=-70" in found
+    assert f"rows strength.xlsx!grids!{first} and strength.xlsx!grids!5" in found
 
 
 def test_unknown_dof_group_and_source(data_copy):
@@ -98,11 +100,12 @@ def test_unknown_dof_group_and_source(data_copy):
     )
 
 
-@pytest.mark.parametrize("value", [0, 100, 130])
+@pytest.mark.parametrize("value", [0, 1e-300, 100, 130])
 def test_percentile_outside_open_interval(data_copy, value):
+    """Percentiles lie strictly inside (0, 100), with |z| <= 3.09 (0.1 to 99.9)."""
     row = find_row(data_copy, "agents.xlsx", "agents", name="M95")
     edit(data_copy, "agents.xlsx", "agents", {f"C{row}": value})
-    assert f"agents.xlsx!agents!C{row}: percentile {value:g} is outside (0, 100)" in problems(
+    assert f"agents.xlsx!agents!C{row}: percentile {value:g} is outside [0.1, 99.9]" in problems(
         data_copy
     )
 
@@ -177,7 +180,7 @@ def test_every_problem_reported_at_once(data_copy):
 def test_one_sided_bound_message(data_copy):
     row = find_row(data_copy, "anthropometry.xlsx", "segment_inertia", segment="thigh", sex="F")
     edit(data_copy, "anthropometry.xlsx", "segment_inertia", {f"F{row}": 150})
-    assert f"anthropometry.xlsx!segment_inertia!F{row}: 150 is outside [0, 100]" in problems(
+    assert f"anthropometry.xlsx!segment_inertia!F{row}: com 150 is outside [0, 100]" in problems(
         data_copy
     )
 
@@ -328,7 +331,9 @@ def test_a_broken_key_row_does_not_cascade(data_copy):
 
 def test_infinite_multiplier_refused(data_copy):
     edit(data_copy, "agents.xlsx", "agents", {"I2": "inf"})
-    assert "agents.xlsx!agents!I2: inf; expected a finite multiplier > 0" in problems(data_copy)
+    assert (
+        "agents.xlsx!agents!I2: ankle_dorsiflexion_ratio 'inf' is not a number; expected digits"
+    ) in " ".join(problems(data_copy))
 
 
 def test_figure_names_checked(data_copy):
@@ -336,7 +341,10 @@ def test_figure_names_checked(data_copy):
     row = find_row(data_copy, "figures.xlsx", "landmarks", figure="sagittal", landmark="xyph")
     edit(data_copy, "figures.xlsx", "landmarks", {f"B{row}": "knee"})
     found = problems(data_copy)
+    knee = find_row(data_copy, "figures.xlsx", "landmarks", figure="sagittal", landmark="knee")
     assert (
-        f"figures.xlsx!landmarks!B{row}: landmark 'knee' is defined twice in figure "
-        "'sagittal'; expected each name once" in found
+        f"figures.xlsx!landmarks!B{row}: row {row} is a second row with figure='sagittal', "
+        f"landmark='knee', like row {knee}: rows figures.xlsx!landmarks!{knee} and "
+        f"figures.xlsx!landmarks!{row}; expected one row per figure, landmark: delete or "
+        "change one of them" in found
     )
