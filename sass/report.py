@@ -13,8 +13,9 @@ from typing import TextIO
 import numpy as np
 
 from .agent import Agent
+from .units import UNITS
 
-FT_LB = 1.3558179483314004  # N·m per ft·lb
+FT_LB = UNITS["torque"]["ftlb"]  # N·m per ft·lb (one factor, in sass.units)
 
 
 def figure2_rows(agent: Agent, q: np.ndarray) -> tuple[str, list[dict]]:

@@ -15,11 +15,12 @@ import numpy as np
 
 from sass import Agent
 from sass.errors import UnknownNameError
-from sass.figure import Joint, size_figure
+from sass.figure import Joint
 
 from .body import Body
 from .errors import SgmError
 from .kinematics import forward_kinematics, point_position
+from .sizing import landmark_positions, size_body, support_interval
 
 
 class JointStrengths(NamedTuple):
@@ -131,21 +132,50 @@ class Figure:
         """τmax [N·m] of both muscle groups of every joint, (..., n, 2); see :meth:`strength`."""
         return self.strength(q, qdot).tau_max
 
-    def posture(self, degrees: Mapping[str, float]) -> np.ndarray:
+    def posture(
+        self, degrees: Mapping[str, float], seat_height_m: float | None = None
+    ) -> np.ndarray:
         """Joint angles [rad] from degrees by joint name or by strength DOF name.
 
         A strength DOF name (``shoulder``) sets every joint of that DOF (both arms of a
-        two-handed figure); joints not named are 0.
+        two-handed figure); joints not named are 0, or, with ``seat_height_m`` [m] on a seated
+        figure, take the seated posture for that seat (:func:`seated_posture`: feet flat,
+        trunk upright), so that the named angles override it.
         """
         q = np.zeros(len(self.joints))
         names = {j.name for j in self.joints} | {j.strength_dof for j in self.joints}
+        named = np.zeros(len(self.joints), dtype=bool)
         for key, value in degrees.items():
             if key not in names:
                 raise UnknownNameError(f"DOF of figure {self.name!r}", key, sorted(names))
             for i, j in enumerate(self.joints):
                 if key in (j.name, j.strength_dof):
                     q[i] = np.radians(value)
-        return q
+                    named[i] = True
+        if seat_height_m is None:
+            return q
+        seated = seated_posture(self.with_seat_height(seat_height_m), seat_height_m)
+        return np.where(named, q, seated)
+
+    def out_of_range(self, q, tol: float = 1e-12) -> np.ndarray:
+        """True where a joint angle lies outside the joint's range of motion, (..., n)."""
+        q = np.asarray(q, dtype=float)
+        return (q < self.body.lower - tol) | (q > self.body.upper + tol)
+
+    def range_problems(self, q) -> list[str]:
+        """One sentence per joint of a single posture outside its range of motion."""
+        q = np.asarray(q, dtype=float)
+        lo, hi = self.body.lower, self.body.upper
+        return [
+            f"{name}={np.degrees(q[i]):g} deg is outside the range of motion "
+            f"[{np.degrees(lo[i]):g}, {np.degrees(hi[i]):g}] deg"
+            for i, name in enumerate(self.dofs)
+            if self.out_of_range(q)[i]
+        ]
+
+    def seat_depth_m(self, q) -> np.ndarray:
+        """How far the seat point is pressed below the seat surface [m] (0 above it)."""
+        return np.maximum(-self.seat_gap(q), 0.0)
 
     def strength_q(self, q: np.ndarray, side: str) -> np.ndarray:
         """The posture in the strength database's DOF order, seen from one side of the body.
@@ -171,30 +201,17 @@ def build_figure(agent: Agent, name: str = "sagittal") -> Figure:
     if name not in db.figures:
         raise UnknownNameError("figure", name, list(db.figures))
     spec = db.figures[name]
-    arrays = size_figure(db, spec, agent.sex, agent.stature, agent.mass)
-    body = Body(
-        names=arrays["names"],
-        parent=arrays["parent"],
-        axis=arrays["axis"],
-        origin=arrays["origin"],
-        mass=arrays["mass"],
-        com=arrays["com"],
-        inertia=arrays["inertia"],
-        lower=arrays["lower"],
-        upper=arrays["upper"],
-        points=arrays["points"],
-        base_mass=arrays["base_mass"],
-        base_com=arrays["base_com"],
-    )
+    landmarks = landmark_positions(db, spec, agent.sex, agent.stature)
+    body = size_body(db, spec, agent.sex, agent.stature, agent.mass, landmarks)
     fig = Figure(
         name,
         agent,
         body,
-        arrays["joints"],
-        arrays["end_effectors"],
-        arrays["seat"],
-        arrays["support_x"],
-        arrays["landmarks"],
+        spec.joints,
+        spec.end_effectors,
+        spec.seat,
+        support_interval(landmarks),
+        landmarks,
     )
     if fig.seat is not None:
         # a standard chair: thigh level with the knee (knee 90°, shank upright)

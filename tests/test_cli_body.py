@@ -34,7 +34,7 @@ def test_shoulder_carries_the_largest_ratio_and_f05_is_less_capable():
     assert f05["percent_capable"]["shoulder"] < m50["percent_capable"]["shoulder"]
     assert set(m50) >= {
         "figure",
-        "dofs",
+        "joints",
         "tau_Nm",
         "muscle_group",
         "tau_max_Nm",
@@ -45,7 +45,7 @@ def test_shoulder_carries_the_largest_ratio_and_f05_is_less_capable():
         "balanced",
         "agent",
     }
-    assert m50["dofs"] == ["ankle", "knee", "hip", "lumbar", "shoulder", "elbow", "wrist"]
+    assert m50["joints"] == ["ankle", "knee", "hip", "lumbar", "shoulder", "elbow", "wrist"]
     assert m50["balanced"] is True and m50["hand_position_m"][0] == pytest.approx(0.69, abs=1e-3)
 
 
