@@ -20,19 +20,31 @@ except PackageNotFoundError:  # a checkout without an install
 
 
 class SgmGroup(click.Group):
-    """A group whose commands report library errors as one message and exit 2."""
+    """A group whose commands report the user's errors as one message and exit 2.
+
+    Only the project's own errors (:class:`SassError`, :class:`SgmError`, with
+    :class:`WorkbookError` listing every problem) and :class:`OSError` (a file that cannot be
+    read or written) are the user's; click reports its own usage errors. Anything else is a
+    bug and shows its traceback.
+    """
 
     def invoke(self, ctx: click.Context):
         try:
             return super().invoke(ctx)
+        except click.exceptions.Exit:
+            raise
+        except click.ClickException:
+            raise
         except WorkbookError as exc:
             for p in exc.problems:
                 click.echo(str(p), err=True)
             ctx.exit(2)
-        except (SassError, SgmError, ValueError, OSError) as exc:
-            if isinstance(exc, click.ClickException):
-                raise
+        except (SassError, SgmError) as exc:
             click.echo(f"Error: {exc}", err=True)
+            ctx.exit(2)
+        except OSError as exc:
+            name = f"{exc.filename}: " if exc.filename else ""
+            click.echo(f"Error: {name}{exc.strerror or exc}", err=True)
             ctx.exit(2)
 
 

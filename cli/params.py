@@ -7,12 +7,15 @@ import math
 import os
 import re
 import tempfile
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 import click
 import numpy as np
 
 from sass.database import Database, load_database
+from sass.errors import NumberError
+from sass.numbers import Bounds, parse_number
 from sgm.dynamics import GRAVITY
 
 
@@ -41,9 +44,55 @@ def database(data_dir: Path | None) -> Database:
     return load_database(data_dir)
 
 
-def parse_posture(text: str | None, db: Database, option: str = "--posture") -> dict[str, float]:
-    """``"knee=60,hip=30"`` → {dof: degrees}; every DOF must be known."""
+ANGLE_DEG = Bounds(-360.0, 360.0, "deg")  # a posture angle as typed
+VELOCITY_DEG_S = Bounds(-2000.0, 2000.0, "deg/s")  # faster than any measured joint
+SEAT_HEIGHT_M = Bounds(0.2, 1.2, "m")  # from a low stool to a bar stool
+
+
+class Number(click.ParamType):
+    """A click type for a strict number (``sass.numbers.parse_number``) within ``bounds``.
+
+    Refuses ``nan``, ``inf``, non-ASCII digits (``٥٠``) and ``50_0``, which click's ``float``
+    accepts; the message names the option, the value and the bounds.
+    """
+
+    name = "float"  # the metavar shown in --help (FLOAT), as click's own float type
+
+    def __init__(self, bounds: Bounds | None = None):
+        self.bounds = bounds
+
+    def convert(self, value, param, ctx):
+        if isinstance(value, float):
+            return value
+        try:
+            return parse_number(value, "value", self.bounds)
+        except NumberError as exc:
+            self.fail(f"{exc.text!r} {exc.problem}; expected {exc.expected}", param, ctx)
+
+
+def parse_angles(
+    text: str | None,
+    targets: Mapping[str, Iterable[str]] | None = None,
+    option: str = "--posture",
+    bounds: Bounds = ANGLE_DEG,
+) -> dict[str, float]:
+    """``"knee=60,hip=30"`` → {name: degrees}, strictly.
+
+    Parameters
+    ----------
+    text
+        Comma-separated ``NAME=DEGREES`` pairs; numbers as :func:`sass.numbers.parse_number`
+        reads them, within ``bounds``.
+    targets
+        Every name allowed, mapped to what it sets (e.g. ``{"shoulder": ("shoulder_r",
+        "shoulder_l"), "shoulder_r": ("shoulder_r",)}``). A name given twice, or two names
+        that set one target (``shoulder=30,shoulder_r=40``), is refused, so the answer never
+        depends on their order. None: any name, each once.
+    option
+        The option named in messages.
+    """
     out: dict[str, float] = {}
+    set_by: dict[str, str] = {}
     if not text:
         return out
     for part in text.split(","):
@@ -51,27 +100,48 @@ def parse_posture(text: str | None, db: Database, option: str = "--posture") -> 
             continue
         key, eq, value = part.partition("=")
         key = key.strip()
-        if not eq:
-            raise click.BadParameter(f"{part.strip()!r} is not DOF=DEGREES", param_hint=option)
+        if not eq or not key:
+            raise click.BadParameter(f"{part.strip()!r} is not NAME=DEGREES", param_hint=option)
         if key in out:
             raise click.BadParameter(f"{key} is given twice", param_hint=option)
-        if key not in db.dofs:
-            raise click.BadParameter(
-                f"unknown DOF {key!r}; expected one of {', '.join(db.dofs)}", param_hint=option
-            )
+        if targets is not None:
+            if key not in targets:
+                raise click.BadParameter(
+                    f"unknown name {key!r}; expected one of {', '.join(targets)}",
+                    param_hint=option,
+                )
+            for target in targets[key]:
+                if target in set_by:
+                    raise click.BadParameter(
+                        f"{set_by[target]} and {key} both set {target}; give one of them",
+                        param_hint=option,
+                    )
+                set_by[target] = key
         try:
-            out[key] = float(value)
-        except ValueError:
+            out[key] = parse_number(value, key, bounds)
+        except NumberError as exc:
             raise click.BadParameter(
-                f"{key}={value.strip()!r} is not a number of degrees", param_hint=option
+                f"{key}={exc.text.strip()!r} {exc.problem}; expected {exc.expected}",
+                param_hint=option,
             ) from None
-        if not math.isfinite(out[key]):
-            raise click.BadParameter(f"{key}={value.strip()!r} is not finite", param_hint=option)
     return out
 
 
+def parse_posture(text: str | None, db: Database, option: str = "--posture") -> dict[str, float]:
+    """``"knee=60,hip=30"`` → {dof: degrees}; every DOF must be known, and given once."""
+    try:
+        return parse_angles(text, {d: (d,) for d in db.dofs}, option)
+    except click.BadParameter as exc:
+        if "unknown name" in exc.message:
+            key = exc.message.split("'")[1]
+            raise click.BadParameter(
+                f"unknown DOF {key!r}; expected one of {', '.join(db.dofs)}", param_hint=option
+            ) from None
+        raise
+
+
 def finite(ctx, param, value):
-    """click callback: refuse nan and inf for a float option."""
+    """click callback: refuse nan and inf for a float option (prefer ``type=Number(...)``)."""
     if value is not None and not math.isfinite(value):
         raise click.BadParameter(f"{value} is not a finite number")
     return value
@@ -100,43 +170,52 @@ def posture_vector(posture_deg: dict[str, float], dofs) -> np.ndarray:
 MAX_LOAD_N = 5000.0  # the heaviest load any command accepts [N] (≈ 510 kg)
 
 
-def parse_load(text: str) -> float:
-    """``"45N"``, ``"45"`` (newtons) or ``"4.5kg"`` → newtons; negative loads are refused."""
-    m = re.fullmatch(
-        r"\s*([-+]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:e[-+]?[0-9]+)?)\s*(n|kg)?\s*",
-        text,
-        re.IGNORECASE,
-    )
-    if not m:
+def parse_load(text: str, option: str = "--load") -> float:
+    """``"45N"``, ``"45"`` (newtons), ``"1e3N"`` or ``"4.5kg"`` → newtons, in [0, 5000] N."""
+    m = re.fullmatch(r"\s*(.*?)\s*(n|kg)?\s*", text, re.IGNORECASE | re.DOTALL)
+    number, unit = m.group(1), (m.group(2) or "n").lower()
+    try:
+        x = parse_number(number, option)
+    except NumberError:
         raise click.BadParameter(
-            f"{text!r} is not a load; expected e.g. 45N or 4.5kg", param_hint="--load"
-        )
-    value = float(m.group(1)) * (-GRAVITY[2] if (m.group(2) or "n").lower() == "kg" else 1.0)
+            f"{text!r} is not a load; expected a number of newtons or kilograms, e.g. 45N, "
+            "1e3N or 4.5kg",
+            param_hint=option,
+        ) from None
+    value = x * (-GRAVITY[2] if unit == "kg" else 1.0)
     if value < 0:
         raise click.BadParameter(
             f"{text!r}: a load must not be negative (it hangs from the hand, downwards)",
-            param_hint="--load",
+            param_hint=option,
         )
     if not math.isfinite(value) or value > MAX_LOAD_N:
         raise click.BadParameter(
-            f"{text!r}: expected a load of at most {MAX_LOAD_N:g} N", param_hint="--load"
+            f"{text!r}: expected a load of at most {MAX_LOAD_N:g} N", param_hint=option
         )
     return value
 
 
-def write_text_atomic(path: Path, text: str | bytes) -> None:
-    """Write ``text`` (or bytes) to ``path`` through a temporary file and a rename."""
+def write_text_atomic(path: Path, text: str | bytes, option: str | None = None) -> None:
+    """Write ``text`` (or bytes) to ``path`` through a temporary file and a rename.
+
+    On failure the temporary file is removed and a :class:`CliError` names ``option`` (e.g.
+    ``-o``) and the path as the user gave it, never the temporary file.
+    """
     path = Path(path)
+    where = f"{option} {path}" if option else str(path)
     if path.is_dir():
-        raise CliError(f"{path} is a folder; expected a file name")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}-", dir=path.parent)
+        raise CliError(f"{where}: is a folder; expected a file name")
+    tmp = None
     try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}-", dir=path.parent)
         with os.fdopen(fd, "wb") as fh:
             fh.write(text.encode() if isinstance(text, str) else text)
         os.chmod(tmp, 0o644)
         os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
+        tmp = None
+    except OSError as exc:
+        raise CliError(f"{where}: cannot write the file ({exc.strerror or exc})") from None
+    finally:
+        if tmp is not None and os.path.exists(tmp):
             os.unlink(tmp)
-        raise

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import io
 import math
-import shutil
 import warnings
 from pathlib import Path
 
@@ -17,7 +16,17 @@ from sass.errors import RangeWarning
 from sass.report import figure2_rows, paper1990_rows, render_table, write_csv
 from sass.schema import WORKBOOKS
 
-from .params import CliError, data_option, database, finite, parse_posture, posture_vector, to_json
+from .params import (
+    VELOCITY_DEG_S,
+    CliError,
+    Number,
+    data_option,
+    database,
+    parse_posture,
+    posture_vector,
+    to_json,
+    write_text_atomic,
+)
 
 
 @click.group()
@@ -46,9 +55,8 @@ def validate(workbooks: tuple[Path, ...], data_dir: Path | None) -> None:
 @click.option("--posture", default="", help='Angles in degrees, e.g. "knee=60,hip=30".')
 @click.option(
     "--velocity",
-    type=float,
+    type=Number(VELOCITY_DEG_S),
     default=None,
-    callback=finite,
     help="Joint velocity of --dof [deg/s], + = the DOF's positive direction.",
 )
 @click.option("--side", type=click.Choice(["right", "left"]), default="right", show_default=True)
@@ -142,7 +150,12 @@ def curves(spec, dof, posture, output, data_dir) -> None:
     agent = agent_from_spec(spec, db)
     db.dof_index(dof)
     pose = parse_posture(posture, db)
-    path = strength_curves(agent, dof, posture_vector(pose, db.dofs), output)
+    if output.is_dir():
+        raise CliError(f"-o {output}: is a folder; expected a file name")
+    try:
+        path = strength_curves(agent, dof, posture_vector(pose, db.dofs), output)
+    except OSError as exc:
+        raise CliError(f"-o {output}: cannot write the file ({exc.strerror or exc})") from None
     click.echo(f"wrote {path}")
 
 
@@ -156,11 +169,12 @@ def template(directory: Path, force: bool, data_dir: Path | None) -> None:
     clash = [n for n in WORKBOOKS if (directory / n).exists()]
     if clash and not force:
         raise CliError(f"{directory} already has {', '.join(clash)}; use --force to overwrite")
-    directory.mkdir(parents=True, exist_ok=True)
     for name, src in sources.items():
-        tmp = directory / f".{name}.tmp"
-        shutil.copyfile(src, tmp)
-        tmp.replace(directory / name)
+        try:
+            data = src.read_bytes()  # read first: --data DIRECTORY copies onto itself safely
+        except OSError as exc:
+            raise CliError(f"--data: cannot read {src} ({exc.strerror or exc})") from None
+        write_text_atomic(directory / name, data, option="DIRECTORY")
     db = load_database(directory)
     click.echo(
         f"wrote {len(sources)} workbooks to {directory} (valid: {db.counts['curves']} "

@@ -12,19 +12,22 @@ import math
 import os
 import re
 from collections import defaultdict
-from dataclasses import dataclass, field
+from collections.abc import Mapping
+from dataclasses import dataclass, field, fields, is_dataclass
 from functools import cached_property, lru_cache
 from pathlib import Path
+from statistics import NormalDist
+from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 
 from .errors import NumberError, Problem, UnknownNameError, WorkbookError
 from .figure import parse_figures
-from .numbers import SPEC_BOUNDS, parse_number
+from .numbers import PERCENTILE, SPEC_BOUNDS, parse_number
 from .paths import default_data_dir
 from .schema import AGE_GROUPS, SEXES, WORKBOOKS
-from .strength import size_moments
+from .strength import body_size, size_moments
 from .workbook import Table, read_workbook
 
 AGENT_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*")  # a name --agent can carry as is
@@ -124,6 +127,12 @@ class Database:
     figures: dict[str, Any]
     counts: dict[str, int] = field(default_factory=dict)
 
+    def __post_init__(self):
+        # The database is cached and shared by every caller of load_database(): its mappings
+        # are read-only views and its arrays non-writeable, so no caller can change another's.
+        for f in fields(self):
+            object.__setattr__(self, f.name, _frozen(getattr(self, f.name)))
+
     # -- lookups -------------------------------------------------------------------------
     def group(self, dof: str, direction: str) -> MuscleGroup:
         """The muscle group of ``dof`` that moves it in ``direction``."""
@@ -191,13 +200,14 @@ def workbook_paths(folder: str | Path | None = None, overrides=()) -> dict[str, 
 
 
 def _stamp(paths: dict[str, Path]) -> tuple:
+    """The cache key: each path as given, the file it resolves to, its mtime and size."""
     out = []
     for name, p in sorted(paths.items()):
         try:
             st = os.stat(p)
-            out.append((name, str(p.resolve()), st.st_mtime_ns, st.st_size))
+            out.append((name, str(p), str(p.resolve()), st.st_mtime_ns, st.st_size))
         except OSError:
-            out.append((name, str(p), None, None))
+            out.append((name, str(p), str(p), None, None))
     return tuple(out)
 
 
@@ -222,7 +232,7 @@ def load_database(path: str | Path | None = None, *, files=()) -> Database:
 
 @lru_cache(maxsize=16)
 def _load_cached(stamp: tuple) -> Database:
-    paths = {name: Path(p) for name, p, *_ in stamp}
+    paths = {name: Path(p) for name, p, *_ in stamp}  # as the user gave them, for messages
     return build_database(paths)
 
 
@@ -409,10 +419,11 @@ class _Builder:
                 age_f[(key, r["sex"], r["age_group"])] = r["factor"]
         A = "anthropometry.xlsx"
         body = {}
-        for _, _, r in self.rows(A, "stature_mass"):
-            body[r["sex"]] = {
-                k: v for k, v in r.items() if k.startswith(("stature", "mass", "r_stature"))
-            }
+        for table, i, r in self.rows(A, "stature_mass"):
+            b = {k: v for k, v in r.items() if k.startswith(("stature", "mass", "r_stature"))}
+            if self.body_problem(table, i, b):
+                continue
+            body[r["sex"]] = b
         for sex in SEXES:
             if sex not in body:
                 t = self.t[A]["stature_mass"]
@@ -596,6 +607,34 @@ class _Builder:
             figures=figures,
             counts=counts,
         )
+
+    def body_problem(self, table: Table, i: int, b: dict[str, float]) -> bool:
+        """Report a stature or mass model whose extreme agents are implausible; True if so.
+
+        Agents lie within the percentiles of :data:`sass.numbers.PERCENTILE`; the stature
+        (normal) and mass (log-normal) there must stay a person, else the cell that produced
+        them (the SD) is named.
+        """
+        z = NormalDist().inv_cdf(PERCENTILE.hi / 100.0)
+        with np.errstate(all="ignore"):
+            h, m = body_size(b, [-z, z], [-z, z])
+        bad = False
+        for col, values, (lo, hi), unit in (
+            ("stature_sd", h, (0.5, 2.6), "m"),
+            ("mass_sd", m, (10.0, 300.0), "kg"),
+        ):
+            if not (np.all(np.isfinite(values)) and lo <= values.min() and values.max() <= hi):
+                mean = col.replace("_sd", "_mean")
+                self.bad(
+                    table,
+                    i,
+                    col,
+                    f"{col} with {mean} gives {values[0]:.3g} to {values[1]:.3g} {unit} between "
+                    f"the {PERCENTILE.lo:g}th and {PERCENTILE.hi:g}th percentiles; expected "
+                    f"[{lo:g}, {hi:g}] {unit}: check {mean} and {col}",
+                )
+                bad = True
+        return bad
 
     def group_row(self, g: MuscleGroup) -> int:
         """Index of the muscle_groups row that defines ``g``."""
@@ -803,6 +842,27 @@ class _Builder:
                 "multipliers": mult,
             }
         return out
+
+
+def _frozen(x):
+    """A read-only view of ``x``: mappings as ``MappingProxyType``, lists as tuples, sets as
+    frozensets and arrays non-writeable, recursively (frozen dataclasses are kept; their
+    arrays are made non-writeable)."""
+    if isinstance(x, Mapping):
+        return MappingProxyType({k: _frozen(v) for k, v in x.items()})
+    if isinstance(x, list | tuple) and type(x) in (list, tuple):
+        return tuple(_frozen(v) for v in x)
+    if isinstance(x, set | frozenset):
+        return frozenset(x)
+    if isinstance(x, np.ndarray):
+        x.setflags(write=False)
+        return x
+    if is_dataclass(x) and not isinstance(x, type):
+        for f in fields(x):
+            v = getattr(x, f.name)
+            if isinstance(v, np.ndarray):
+                v.setflags(write=False)
+    return x
 
 
 def _ro(values) -> np.ndarray:
