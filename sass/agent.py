@@ -30,6 +30,7 @@ from scipy.special import ndtr
 
 from .database import Database, load_database
 from .errors import AgentSpecError, RangeWarning
+from .fatigue import FatigueState
 from .resolved import GroupSpec, ResolvedStrength, resolve_strength
 from .schema import AGE_GROUPS, HANDS, SEXES
 from .strength import (
@@ -82,6 +83,14 @@ class Strength:
     extrapolated: np.ndarray
     outside_rom: np.ndarray
 
+    def __post_init__(self):
+        for f in ("tau_max", "mean", "sd", "extrapolated", "outside_rom"):
+            a = np.asarray(getattr(self, f))
+            if a.flags.writeable:
+                a = a.view()
+                a.setflags(write=False)
+            object.__setattr__(self, f, a)
+
     @property
     def clamped(self) -> np.ndarray:
         return self.extrapolated | self.outside_rom
@@ -99,6 +108,29 @@ def percent_capable(required, mean, sd) -> np.ndarray:
         z = (req - mean) / sd
     pc = 100.0 * (1.0 - ndtr(z))
     return np.where(sd > 0, pc, np.where(req <= mean, 100.0, 0.0))
+
+
+_ARRAYS = (
+    "name",
+    "sex",
+    "stature",
+    "mass",
+    "strength_z",
+    "age_group",
+    "hand",
+    "residual",
+    "multiplier",
+    "absolute",
+)
+
+
+def _read_only(value) -> np.ndarray:
+    """A read-only array of ``value`` (a copy unless it is already read-only)."""
+    a = np.asarray(value)
+    if a.flags.writeable:
+        a = a.copy()
+        a.setflags(write=False)
+    return a
 
 
 @dataclass(frozen=True, eq=False)
@@ -123,10 +155,25 @@ class Agent:
     #: (percentile agents). False: the z of normalised strength, strength for one's body size
     #: (measured subjects, sampled populations).
     absolute: np.ndarray = None  # bool, the agent's shape; None means all True
+    #: The 3CC-r compartments (active, resting, fatigued) per muscle group, (..., n_groups),
+    #: advanced by :func:`sass.fatigue.advance`; None means at rest with ``residual`` left.
+    fatigue_state: FatigueState | None = None
 
     def __post_init__(self):
         if self.absolute is None:
             object.__setattr__(self, "absolute", np.ones(np.shape(self.sex), dtype=bool))
+        for f in _ARRAYS:  # read-only: an agent is a value, shared by every query
+            object.__setattr__(self, f, _read_only(getattr(self, f)))
+
+    def __repr__(self) -> str:
+        if not self.shape:
+            return (
+                f"Agent({self.name}: {self.sex}, {float(self.stature):.3f} m, "
+                f"{float(self.mass):.1f} kg, strength P{float(self.strength_percentile):.0f}, "
+                f"age {self.age_group}, {self.hand}-handed)"
+            )
+        sexes = ", ".join(f"{int(np.sum(self.sex == s))} {s}" for s in ("F", "M"))
+        return f"Agent(population of shape {self.shape}: {sexes})"
 
     # -- shape ----------------------------------------------------------------------------
     @property
@@ -154,6 +201,7 @@ class Agent:
             },
             residual=self.residual[index],
             multiplier=self.multiplier[index],
+            fatigue_state=None if self.fatigue_state is None else self.fatigue_state[index],
         )
 
     # -- anthropometry ---------------------------------------------------------------------
@@ -183,14 +231,15 @@ class Agent:
         return 100.0 * ndtr(self.strength_z)
 
     # -- state ----------------------------------------------------------------------------
-    def with_fatigue(self, residual) -> Agent:
-        """A copy whose residual capacity per muscle group is ``residual`` (..., n_groups)."""
+    def with_residual(self, residual) -> Agent:
+        """A copy whose residual capacity per muscle group is ``residual`` (..., n_groups),
+        at rest (the fatigue model's state restarts from it); 1 = fresh, 0 = exhausted."""
         r = np.broadcast_to(
             np.asarray(residual, dtype=float), (*self.shape, len(self.db.groups))
         ).copy()
         if np.any((r < 0) | (r > 1)):
             raise ValueError("residual capacity must lie in [0, 1]")
-        return replace(self, residual=r)
+        return replace(self, residual=r, fatigue_state=None)
 
     def describe(self, i=()) -> dict:
         """Plain-data summary of one member (the JSON ``agent`` object of the CLI)."""
@@ -449,6 +498,8 @@ def stack(agents: list[Agent]) -> Agent:
     if not agents:
         raise ValueError("stack() needs at least one agent")
     db = agents[0].db
+    if any(a.db is not db for a in agents):
+        raise ValueError("stack() needs agents of one database; build them from the same one")
     fields = (
         "name",
         "sex",
@@ -461,7 +512,14 @@ def stack(agents: list[Agent]) -> Agent:
         "multiplier",
         "absolute",
     )
-    return Agent(db, **{f: np.stack([np.asarray(getattr(a, f)) for a in agents]) for f in fields})
+    state = None
+    if any(a.fatigue_state is not None for a in agents):
+        states = [a.fatigue_state or FatigueState.at_rest(a.residual) for a in agents]
+        state = FatigueState(
+            *(np.stack([getattr(x, c) for x in states]) for c in ("active", "resting", "fatigued"))
+        )
+    fields_ = {f: np.stack([np.asarray(getattr(a, f)) for a in agents]) for f in fields}
+    return Agent(db, **fields_, fatigue_state=state)
 
 
 def sample_population(

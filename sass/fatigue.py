@@ -26,6 +26,15 @@ class FatigueState:
     def rested(cls, shape=()) -> FatigueState:
         return cls(np.zeros(shape), np.ones(shape), np.zeros(shape))
 
+    @classmethod
+    def at_rest(cls, residual) -> FatigueState:
+        """At rest with ``residual`` capacity left: M_A = 0, M_R = residual, M_F = 1 − residual."""
+        r = np.asarray(residual, dtype=float)
+        return cls(np.zeros_like(r), r.copy(), 1.0 - r)
+
+    def __getitem__(self, index) -> FatigueState:
+        return FatigueState(self.active[index], self.resting[index], self.fatigued[index])
+
     @property
     def residual(self) -> np.ndarray:
         """Residual capacity 1 − M_F [-]."""
@@ -50,6 +59,40 @@ def step(state: FatigueState, target, F, R, r, dt: float) -> FatigueState:
     mr2 = mr + dt * (-c + rec)
     mf2 = mf + dt * (F * ma - rec)
     return FatigueState(ma2, mr2, mf2)
+
+
+MAX_DT = 0.01  # [s] the largest Euler step: stable for the tracking gains LD = LR = 10 /s
+
+
+def advance(agent, activation, dt: float):
+    """The agent after ``dt`` [s] of work at ``activation`` (fraction of each muscle group's
+    maximum, (..., n_groups) in database group order): its 3CC-r compartments stepped and its
+    residual capacity ``1 − M_F`` updated (``Agent.residual``, which scales τmax).
+
+    F, R and r come from the fatigue workbook by group and sex (``Database.fatigue_params``);
+    steps are split into Euler steps of at most ``MAX_DT``, so the compartments stay in
+    [0, 1] and sum to 1.
+    """
+    from dataclasses import replace
+
+    if not (np.isfinite(dt) and dt >= 0):
+        raise ValueError(f"dt = {dt!r}; expected a finite time step ≥ 0 s")
+    db = agent.db
+    sex = np.asarray(agent.sex)
+    shape = (*sex.shape, len(db.groups))
+    target = np.broadcast_to(np.clip(np.asarray(activation, dtype=float), 0.0, 1.0), shape)
+    params = np.zeros((3, *shape))
+    for gi, g in enumerate(db.groups):
+        for s in ("M", "F"):
+            if np.any(sex == s):
+                f, rr, r = db.fatigue_params(g, s)
+                for k, v in enumerate((f, rr, r)):
+                    params[k][..., gi] = np.where(sex == s, v, params[k][..., gi])
+    state = agent.fatigue_state or FatigueState.at_rest(np.broadcast_to(agent.residual, shape))
+    n = max(1, int(np.ceil(dt / MAX_DT)))
+    for _ in range(n):
+        state = step(state, target, *params, dt / n)
+    return replace(agent, residual=np.clip(state.residual, 0.0, 1.0), fatigue_state=state)
 
 
 def endurance_time(target, F, R, r=15.0, *, dt: float = 0.01, t_max: float = 3600.0) -> np.ndarray:

@@ -269,7 +269,7 @@ class ResolvedStrength:
     def with_residual(self, residual) -> ResolvedStrength:
         """A copy with residual capacity ``residual`` [0, 1] per database group (..., n_db).
 
-        As :meth:`sass.agent.Agent.with_fatigue`, without resolving the tables again.
+        As :meth:`sass.agent.Agent.with_residual`, without resolving the tables again.
         """
         r = np.asarray(residual, dtype=float)
         if np.any((r < 0) | (r > 1)):

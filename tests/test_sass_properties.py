@@ -114,7 +114,7 @@ def test_fatigue_scales_strength(db):
         assert tired.tau_max(g.dof, g.direction, q) == pytest.approx(
             0.7 * rested.tau_max(g.dof, g.direction, q)
         )
-    one = rested.with_fatigue(np.where(np.arange(len(db.groups)) == 0, 0.5, 1.0))
+    one = rested.with_residual(np.where(np.arange(len(db.groups)) == 0, 0.5, 1.0))
     g0, g1 = db.groups[0], db.groups[1]
     assert one.tau_max(g0.dof, g0.direction, q) == pytest.approx(
         0.5 * rested.tau_max(g0.dof, g0.direction, q)

@@ -180,7 +180,7 @@ def test_population_each_member_in_its_own_posture(db, population, seed, dynamic
 
 
 def test_population_with_fatigue_multipliers_and_leading_axes(db, agents):
-    pop = stack([agents[n] for n in AGENTS]).with_fatigue(
+    pop = stack([agents[n] for n in AGENTS]).with_residual(
         np.random.default_rng(3).uniform(0.2, 1.0, (len(AGENTS), len(db.groups)))
     )
     lo, hi = wide_rom(db)
@@ -222,7 +222,7 @@ def test_with_residual_equals_resolving_a_fatigued_agent(db, population):
     q = np.random.default_rng(10).uniform(*wide_rom(db), (len(population), len(db.dofs)))
     groups = [("knee", "extension"), ("wrist", "extension"), ("hip", "flexion")]
     a = population.resolve_strength(groups).with_residual(residual)(q)
-    b = population.with_fatigue(residual).resolve_strength(groups)(q)
+    b = population.with_residual(residual).resolve_strength(groups)(q)
     for f in FIELDS:
         np.testing.assert_array_equal(getattr(a, f), getattr(b, f))
     with pytest.raises(ValueError, match=r"\[0, 1\]"):
