@@ -17,8 +17,6 @@ def strength_curves(
     """Plot both muscle groups of ``dof`` (see :func:`curve_figure`) and save to ``path``,
     atomically."""
     fig = curve_figure(agent, dof, q, n_lines)
-    import matplotlib.pyplot as plt
-
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(
@@ -30,7 +28,6 @@ def strength_curves(
         os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     finally:
-        plt.close(fig)
         if os.path.exists(tmp):
             os.unlink(tmp)
     return path
@@ -43,16 +40,15 @@ def curve_figure(agent: Agent, dof: str, q: np.ndarray, n_lines: int = 3):
     ``n_lines`` neighbour angles spread over the neighbour's table (other DOFs stay at ``q``).
     Pale shading under a line marks angles beyond the source's measured range (extrapolated).
     """
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    # a Figure of its own, not pyplot: the caller's backend and open figures stay as they were
+    from matplotlib.figure import Figure
 
     db = agent.db
     lo, hi = db.rom[dof]
     theta = np.linspace(lo, hi, 241)
     i = db.dof_index(dof)
-    fig, ax = plt.subplots(figsize=(7.5, 4.6), dpi=130)
+    fig = Figure(figsize=(7.5, 4.6), dpi=130)
+    ax = fig.subplots()
     colours = {+1: "tab:blue", -1: "tab:red"}
     for g in (x for x in db.groups if x.dof == dof):
         factors = db.neighbours.get(g.name, ())

@@ -181,3 +181,22 @@ def test_figure_strength_equals_the_group_by_group_loop(db):
                 np.testing.assert_allclose(both.tau_max[:, i, col], j.limbs * ref.tau_max)
                 np.testing.assert_allclose(both.sd[:, i, col], j.limbs * ref.sd)
                 np.testing.assert_array_equal(both.extrapolated[:, i, col], ref.extrapolated)
+
+
+def test_batched_assessment_equals_the_member_loop(db):
+    """assess_posture over a population of bodies and postures = one call per member."""
+    from sass import sample_population
+
+    pop = sample_population(12, seed=5, db=db)
+    fig = build_figure(pop, "sagittal")
+    rng = np.random.default_rng(2)
+    q = rng.uniform(fig.body.lower, fig.body.upper, (12, len(fig.joints)))
+    load = rng.uniform(0, 60, 12)
+    batch = assess_posture(fig, q, load)
+    for i in range(12):
+        one = assess_posture(build_figure(pop[i], "sagittal"), q[i], load[i])
+        np.testing.assert_allclose(batch.tau[i], one.tau, rtol=1e-12, atol=1e-9)
+        np.testing.assert_allclose(batch.tau_max[i], one.tau_max, rtol=1e-12)
+        np.testing.assert_array_equal(batch.group[i], one.group)
+        np.testing.assert_allclose(batch.percent_capable[i], one.percent_capable, atol=1e-9)
+        assert batch.balanced[i] == one.balanced
