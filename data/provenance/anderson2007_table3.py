@@ -2,7 +2,7 @@
 
 Read from the RBDL muscle addon arrays ``Anderson2007Table3Mean`` / ``Anderson2007Table3Std``
 (ORB-HD/rbdl-orb@0606f2cd:addons/muscle/Millard2016TorqueMuscle.cc) as transcribed in
-``shared/reference/data-sources.md`` §1.1. Columns: c1 (-), c2 (1/rad), c3 (rad), c4 (rad/s),
+``docs/data-sources.md`` §1.1. Columns: c1 (-), c2 (1/rad), c3 (rad), c4 (rad/s),
 c5 (rad/s), c6 (-); each cell is (mean, sd).
 """
 

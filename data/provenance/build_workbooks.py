@@ -1,7 +1,7 @@
 """Build the shipped workbooks in ``data/`` from their cited sources.
 
 The workbooks are the source of truth that users edit; this script records how the shipped
-copies were made, so every number can be traced to ``shared/reference/data-sources.md`` or to
+copies were made, so every number can be traced to ``docs/data-sources.md`` or to
 a labelled modelling choice. Run ``python data/provenance/build_workbooks.py`` from the
 repository root to rebuild them.
 """
