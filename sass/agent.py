@@ -186,21 +186,7 @@ class Agent:
     def __getitem__(self, index) -> Agent:
         return replace(
             self,
-            **{
-                f: getattr(self, f)[index]
-                for f in (
-                    "name",
-                    "sex",
-                    "stature",
-                    "mass",
-                    "strength_z",
-                    "age_group",
-                    "hand",
-                    "absolute",
-                )
-            },
-            residual=self.residual[index],
-            multiplier=self.multiplier[index],
+            **{f: getattr(self, f)[index] for f in _ARRAYS},
             fatigue_state=None if self.fatigue_state is None else self.fatigue_state[index],
         )
 
@@ -500,25 +486,13 @@ def stack(agents: list[Agent]) -> Agent:
     db = agents[0].db
     if any(a.db is not db for a in agents):
         raise ValueError("stack() needs agents of one database; build them from the same one")
-    fields = (
-        "name",
-        "sex",
-        "stature",
-        "mass",
-        "strength_z",
-        "age_group",
-        "hand",
-        "residual",
-        "multiplier",
-        "absolute",
-    )
     state = None
     if any(a.fatigue_state is not None for a in agents):
         states = [a.fatigue_state or FatigueState.at_rest(a.residual) for a in agents]
         state = FatigueState(
             *(np.stack([getattr(x, c) for x in states]) for c in ("active", "resting", "fatigued"))
         )
-    fields_ = {f: np.stack([np.asarray(getattr(a, f)) for a in agents]) for f in fields}
+    fields_ = {f: np.stack([np.asarray(getattr(a, f)) for a in agents]) for f in _ARRAYS}
     return Agent(db, **fields_, fatigue_state=state)
 
 

@@ -82,7 +82,24 @@ class PlannerOptions:
     pull_back_clearance
         Pull Back moves the hand away from the goal by at least this fraction of its
         displacement (sine of the angle past perpendicular).
+    damping
+        λ of the damped least-squares joint increments [m].
     """
+
+    def __post_init__(self) -> None:
+        for name in ("stress_lock", "release", "static_share", "pull_back_clearance"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and 0 <= v <= 1):
+                raise ValueError(f"PlannerOptions.{name} = {v!r}; expected a number in [0, 1]")
+        for name in ("cone_max_deg", "relaxed_cone_deg"):
+            v = getattr(self, name)
+            if not (np.isfinite(v) and 0 <= v < 90):
+                raise ValueError(f"PlannerOptions.{name} = {v!r}; expected an angle in [0, 90)")
+        if self.moment_measure not in ("own", "limiting"):
+            raise ValueError(
+                f"PlannerOptions.moment_measure = {self.moment_measure!r}; "
+                "expected 'own' or 'limiting'"
+            )
 
     stress_lock: float = 0.9
     release: float = 0.9
