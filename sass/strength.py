@@ -12,7 +12,8 @@ import numpy as np
 
 from .interp import pchip
 
-G = 9.81  # [m/s²] the normalisation constant of Anderson et al. 2007 (c1 is per m·g·h)
+G = 9.81  # [m/s²] standard gravity: the one constant (sgm.dynamics.GRAVITY), and the
+# normalisation constant of Anderson et al. 2007 (c1 is per m·g·h)
 
 
 def curve_shape(theta, c2, c3, gaussian) -> np.ndarray:

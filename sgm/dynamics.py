@@ -17,6 +17,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
+from sass.strength import G
 from sgm.body import Body
 from sgm.kinematics import (
     Frames,
@@ -44,7 +45,7 @@ __all__ = [
     "static_torques",
 ]
 
-GRAVITY = (0.0, 0.0, -9.81)
+GRAVITY = (0.0, 0.0, -G)
 """Default gravitational acceleration in the world frame [m/s^2]."""
 
 # An external load acting on the body: (point name, force[, moment]) or
