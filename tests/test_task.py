@@ -103,5 +103,18 @@ def test_a_load_that_changes_with_height_is_planned(tmp_path, db):
     )
     r = plan(load_task(write(tmp_path, text)), agent_from_spec("M50", db), mode="static")
     k = int(r.steps[0])
-    z = r.hand[0, :k, 2]
-    np.testing.assert_allclose(r.load[0, 1 : k + 1], np.interp(z, [0.8, 1.2], [30, 10]))
+    z = r.hand[0, : k + 1, 2]
+    np.testing.assert_allclose(r.load[0, : k + 1], np.interp(z, [0.8, 1.2], [30, 10]))
+    assert r.load[0, 0] > r.load[0, k]  # lighter as it rises
+
+
+def test_a_load_over_time_follows_the_plans_clock(tmp_path, db):
+    """A time-dependent force trajectory is evaluated on the clock the static timing gives
+    (to 0.01 N: the clock takes each step's speed from the comfort before the load's update)."""
+    text = GOOD.replace(
+        "weight_N = 10", 'kind = "linear"\nover = "time_s"\nweight_N = [20]\nslope = -2.0'
+    ).replace("[limits]", "[limits]\nmode = 'static'")
+    r = plan(load_task(write(tmp_path, text)), agent_from_spec("M50", db))
+    k = int(r.steps[0])
+    expected = np.maximum(20 - 2.0 * r.t[0, : k + 1], 0)
+    np.testing.assert_allclose(r.load[0, : k + 1], expected, atol=0.01)

@@ -22,7 +22,7 @@ from ..kinematics import balance, forward_kinematics, jacobian, point_position
 from ..posture import resisting
 from .monitor import AVAILABLE_TORQUE, PULL_BACK, REDUCING_MOMENT, condition, ratios
 from .path import angle_to, cone_half_angle, hand_direction, joint_increment
-from .rate import dynamic_timing, static_timing
+from .rate import MAX_RAD_S, dynamic_timing, static_timing
 from .result import PlanResult
 from .strategies import available_torque, pull_back, reducing_moment
 from .task import Task, TaskError
@@ -312,6 +312,7 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
     best = np.linalg.norm(goal - cond.hand, axis=-1)
     since_best = np.zeros(b, dtype=int)
     max_steps = int(cap.max())
+    varying = any(t.load.kind != "constant" for t in tasks)
     max_joint = np.radians(opt.max_joint_step_deg)
     support = (fig.support_x[..., 0], fig.support_x[..., 1])
     slack = np.radians(opt.cone_slack_deg)
@@ -418,12 +419,16 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
 
         hand_before = cond.hand
         comfort_before = cond.comfort
-        load = _load(tasks, ti, cond.hand, path_m, clock)
         cond = monitor(q_new, load)
         moved = np.linalg.norm(cond.hand - hand_before, axis=-1)
         path_m = path_m + np.where(run, moved, 0.0)
         v = opt.static_speed_m_s * np.maximum(1.0 - np.maximum(comfort_before, cond.comfort), 0.1)
-        clock = clock + np.where(run, moved / v, 0.0)
+        # the planning clock of a time-dependent load runs as static timing will (rate.py)
+        turned = np.linalg.norm(q_new - q, axis=-1) / MAX_RAD_S
+        clock = clock + np.where(run, np.maximum(moved / v, turned), 0.0)
+        if varying:  # the force trajectory at the new hand position, path length and time
+            load = _load(tasks, ti, cond.hand, path_m, clock)
+            cond = monitor(q_new, load)
         gained = cond.comfort < comfort_before - 1e-4
         pb_stall = np.where(use_pb, np.where(gained, 0, pb_stall + 1), np.where(run, 0, pb_stall))
         new_dist = np.linalg.norm(goal - cond.hand, axis=-1)
@@ -456,19 +461,36 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
         cl,
         pe,
         goal,
+        opt,
         clock0,
     )
 
 
 def _finish(
-    fig, tasks, ti, arr, steps, status, code, code_joint, abort_step, mode, cl, pe, goal, clock0
+    fig,
+    tasks,
+    ti,
+    arr,
+    steps,
+    status,
+    code,
+    code_joint,
+    abort_step,
+    mode,
+    cl,
+    pe,
+    goal,
+    opt,
+    clock0,
 ):
     b, s1 = arr["strategy"].shape
     valid = np.arange(s1) <= steps[:, None]
     # points after a member finished repeat its last state (the loop kept q unchanged)
     strategy = np.where(valid, arr["strategy"], -1)
     tmax_both = arr["tmax"]
-    static = static_timing(arr["q"], arr["hand"], arr["ratio"].max(-1), valid, arr["tau"], 0.5)
+    static = static_timing(
+        arr["q"], arr["hand"], arr["ratio"].max(-1), valid, arr["tau"], opt.static_speed_m_s
+    )
     t, qdot, tau = static.t, static.qdot, arr["tau"]
     dyn = mode == "dynamic"
     if dyn.any():
