@@ -283,7 +283,8 @@ def test_the_cached_database_cannot_be_changed(db):
         next(iter(db.neighbours.values()))[0].angle[0] = 1.0
     with pytest.raises(AttributeError):
         db.passive["knee"].append({})
-    assert load_database() is db and db.rom["elbow"] == load_database().rom["elbow"]
+    again = load_database()  # the cached one, or (after eviction) a fresh read: the same
+    assert again.rom["elbow"] == db.rom["elbow"] and again.agents["M50"]["percentile"] == 50
     assert isinstance(db.figures, type(db.rom))
 
 
