@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import re
 from pathlib import Path
 
@@ -14,25 +13,26 @@ from sgm.figure import build_figure
 from sgm.posture import assess_posture
 from sgm.report import posture_summary, posture_text, posture_warnings
 
-from .params import CliError, data_option, database, finite, parse_load, to_json, write_text_atomic
+from .params import (
+    SEAT_HEIGHT_M,
+    CliError,
+    Number,
+    data_option,
+    database,
+    parse_angles,
+    parse_load,
+    to_json,
+    write_text_atomic,
+)
 
 
-def parse_degrees(text: str) -> dict[str, float]:
-    """``"shoulder=60,elbow=30"`` → {name: degrees}; names are checked by the figure."""
-    degrees: dict[str, float] = {}
-    for part in filter(None, (p.strip() for p in text.split(","))):
-        key, eq, value = part.partition("=")
-        if key.strip() in degrees:
-            raise click.BadParameter(f"{key.strip()} is given twice", param_hint="--posture")
-        try:
-            degrees[key.strip()] = float(value)
-        except ValueError:
-            raise click.BadParameter(
-                f"{part!r} is not DOF=DEGREES", param_hint="--posture"
-            ) from None
-        if not eq or not math.isfinite(degrees[key.strip()]):
-            raise click.BadParameter(f"{part!r} is not DOF=DEGREES", param_hint="--posture")
-    return degrees
+def posture_targets(fig) -> dict[str, tuple[str, ...]]:
+    """Every name ``--posture`` accepts for a figure and the joints it sets: each joint's own
+    name, and each strength DOF for all its joints (both arms)."""
+    targets = {j.name: (j.name,) for j in fig.joints}
+    for dof in dict.fromkeys(j.strength_dof for j in fig.joints):
+        targets.setdefault(dof, tuple(j.name for j in fig.joints if j.strength_dof == dof))
+    return targets
 
 
 @click.group()
@@ -59,9 +59,8 @@ def body() -> None:
 )
 @click.option(
     "--seat-height",
-    type=float,
+    type=Number(SEAT_HEIGHT_M),
     default=None,
-    callback=finite,
     help="Seated figures: seat height [m]; sets knee and hip (feet flat, trunk "
     "upright) before --posture is applied.",
 )
@@ -73,7 +72,7 @@ def torques(spec, figure_name, posture, load_text, seat_height, strict, as_json,
     load = parse_load(load_text)
     db = database(data_dir)
     fig = build_figure(agent_from_spec(spec, db), figure_name)
-    degrees = parse_degrees(posture)
+    degrees = parse_angles(posture, posture_targets(fig))
     if seat_height is not None and fig.seat is None:
         raise CliError(f"--seat-height: figure {fig.name!r} has no seat; use --figure seated")
     try:
@@ -101,7 +100,7 @@ def _export(kind, spec, figure_name, output, data_dir):
     fig = build_figure(agent_from_spec(spec, db), figure_name)
     name = f"{figure_name}_{re.sub(r'[^A-Za-z0-9]+', '_', spec).strip('_')}"
     text = (to_urdf if kind == "urdf" else to_mjcf)(fig.body, name=name)
-    write_text_atomic(output, text)
+    write_text_atomic(output, text, option="-o")
     click.echo(f"wrote {output} ({fig.body.n_dof} joints: {', '.join(fig.dofs)})")
 
 

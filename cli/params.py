@@ -4,9 +4,7 @@ from __future__ import annotations
 
 import json
 import math
-import os
 import re
-import tempfile
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
@@ -16,6 +14,7 @@ import numpy as np
 from sass.database import Database, load_database
 from sass.errors import NumberError
 from sass.numbers import Bounds, parse_number
+from sass.write import write_atomic
 from sgm.dynamics import GRAVITY
 
 
@@ -205,17 +204,8 @@ def write_text_atomic(path: Path, text: str | bytes, option: str | None = None) 
     where = f"{option} {path}" if option else str(path)
     if path.is_dir():
         raise CliError(f"{where}: is a folder; expected a file name")
-    tmp = None
+    data = text.encode() if isinstance(text, str) else text
     try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}-", dir=path.parent)
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(text.encode() if isinstance(text, str) else text)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-        tmp = None
+        write_atomic(path, lambda tmp: Path(tmp).write_bytes(data))
     except OSError as exc:
         raise CliError(f"{where}: cannot write the file ({exc.strerror or exc})") from None
-    finally:
-        if tmp is not None and os.path.exists(tmp):
-            os.unlink(tmp)

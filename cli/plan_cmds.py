@@ -78,11 +78,13 @@ def plan_cmd(task_name, spec, load_text, pe, comfort, hands, static, out_dir, as
         out_dir.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise CliError(f"--out {out_dir}: cannot create the folder ({exc.strerror})") from None
-    write_text_atomic(out_dir / "trajectory.csv", result.trajectory(0).to_csv(index=False))
-    write_text_atomic(out_dir / "summary.json", to_json(row) + "\n")
+    write_text_atomic(
+        out_dir / "trajectory.csv", result.trajectory(0).to_csv(index=False), option="--out"
+    )
+    write_text_atomic(out_dir / "summary.json", to_json(row) + "\n", option="--out")
     png = io.BytesIO()
     path_figure(result, 0).savefig(png, format="png", dpi=130)
-    write_text_atomic(out_dir / "path.png", png.getvalue())
+    write_text_atomic(out_dir / "path.png", png.getvalue(), option="--out")
     if as_json:
         click.echo(to_json(row))
     else:

@@ -29,8 +29,9 @@ import numpy as np
 from scipy.special import ndtr
 
 from .database import Database, load_database
-from .errors import AgentSpecError, RangeWarning
+from .errors import AgentSpecError, NumberError, RangeWarning
 from .fatigue import FatigueState
+from .numbers import SPEC_BOUNDS, parse_number
 from .resolved import GroupSpec, ResolvedStrength, resolve_strength
 from .schema import AGE_GROUPS, HANDS, SEXES
 from .strength import (
@@ -428,9 +429,10 @@ def agent_from_spec(spec: str, db: Database | None = None) -> Agent:
         if sex.lower() not in SEX_WORDS:
             raise AgentSpecError(f"agent {spec!r}: sex {sex!r}; expected female or male")
         try:
-            kw.update(sex=SEX_WORDS[sex.lower()], percentile=float(pct))
-        except ValueError:
-            raise AgentSpecError(f"agent {spec!r}: percentile {pct!r} is not a number") from None
+            percentile = parse_number(pct, "percentile", SPEC_BOUNDS["percentile"])
+        except NumberError as exc:
+            raise AgentSpecError(f"agent {spec!r}: {exc}") from None
+        kw.update(sex=SEX_WORDS[sex.lower()], percentile=percentile)
         kw["name"] = spec
     elif head in db.agents:
         row = db.agents[head]
@@ -451,18 +453,23 @@ def agent_from_spec(spec: str, db: Database | None = None) -> Agent:
             f"name of the agents sheet ({', '.join(db.agents)})"
         )
     groups = {g.name for g in db.groups}
+    seen: set[str] = set()
     for pair in pairs:
         key, eq, value = pair.partition("=")
         key = key.strip()
         if not eq:
             raise AgentSpecError(f"agent {spec!r}: {pair!r} is not key=value")
+        if key in seen:  # the last one must not win in silence
+            raise AgentSpecError(f"agent {spec!r}: {key} is given twice; give it once")
+        seen.add(key)
         if key in ("age", "hand", "name"):
             kw[key] = value
         elif key in _NUMERIC or key in groups:
+            bounds = SPEC_BOUNDS["multiplier" if key in groups else key]
             try:
-                x = float(value)
-            except ValueError:
-                raise AgentSpecError(f"agent {spec!r}: {key}={value!r} is not a number") from None
+                x = parse_number(value, key, bounds)
+            except NumberError as exc:
+                raise AgentSpecError(f"agent {spec!r}: {exc}") from None
             if key in groups:
                 kw.setdefault("multipliers", {})[key] = x
             else:

@@ -2,13 +2,12 @@
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
 
 from .agent import Agent
+from .write import write_atomic
 
 
 def strength_curves(
@@ -18,19 +17,7 @@ def strength_curves(
     atomically."""
     fig = curve_figure(agent, dof, q, n_lines)
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(
-        prefix=f".{path.stem}-", suffix=path.suffix or ".png", dir=path.parent
-    )
-    os.close(fd)
-    try:
-        fig.savefig(tmp)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, path)
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-    return path
+    return write_atomic(path, fig.savefig, suffix=path.suffix or ".png")
 
 
 def curve_figure(agent: Agent, dof: str, q: np.ndarray, n_lines: int = 3):

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import os
 import tempfile
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -72,18 +72,27 @@ def write_workbook(path: str | Path, sheets: Sequence[SheetData], readme: Sequen
     return save_atomic(wb, path)
 
 
-def save_atomic(wb: Workbook, path: Path) -> Path:
-    """Save an openpyxl workbook to ``path`` through a temporary file and a rename."""
+def write_atomic(path: str | Path, write: Callable[[str], object], suffix: str = "") -> Path:
+    """Create ``path`` atomically: ``write(tmp)`` fills a temporary file beside it, which is
+    then renamed over ``path``; on any failure the temporary file is removed and ``path`` is
+    left as it was. The one atomic writer of the toolkit (workbooks, plots, CSV, JSON, PNG).
+    """
+    path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.stem}-", suffix=".xlsx", dir=path.parent)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}-", suffix=suffix, dir=path.parent)
     os.close(fd)
     try:
-        wb.save(tmp)
+        write(tmp)
         umask = os.umask(0)
         os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; a workbook is an ordinary file
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; an output is an ordinary file
         os.replace(tmp, path)
-    except BaseException:
-        os.unlink(tmp)
-        raise
+    finally:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
     return path
+
+
+def save_atomic(wb: Workbook, path: Path) -> Path:
+    """Save an openpyxl workbook to ``path`` atomically (:func:`write_atomic`)."""
+    return write_atomic(path, wb.save, suffix=".xlsx")

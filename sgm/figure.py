@@ -32,8 +32,8 @@ class JointStrengths(NamedTuple):
     """
 
     tau_max: np.ndarray  # the agent's τmax [N·m]
-    mean: np.ndarray  # population mean of the agent's sex and age [N·m]
-    sd: np.ndarray  # population SD [N·m]
+    mean: np.ndarray  # population mean of the agent's sex and age, × its residual [N·m]
+    sd: np.ndarray  # population SD, × the agent's residual capacity [N·m]
     extrapolated: np.ndarray  # an angle lay outside the angles the source measured
     outside_rom: np.ndarray  # the joint's own angle lay outside its range of motion
 
@@ -124,8 +124,11 @@ class Figure:
                 if name not in out:
                     out[name] = np.zeros((*v.shape[:-2], len(self.joints), 2), dtype=v.dtype)
                 out[name][..., rows, :] = v
-        for name in ("tau_max", "mean", "sd"):
-            out[name] = out[name] * limbs
+        # the population as fatigued as the agent: with no capacity left nobody is capable
+        residual = np.asarray(self.agent.residual)[..., self.group_index]
+        out["tau_max"] = out["tau_max"] * limbs
+        out["mean"] = out["mean"] * limbs * residual
+        out["sd"] = out["sd"] * limbs * residual
         return JointStrengths(**out)
 
     def tau_max(self, q, qdot=None) -> np.ndarray:

@@ -66,7 +66,7 @@ def test_load_in_kilograms_equals_newtons():
 @pytest.mark.parametrize(
     ("args", "message"),
     [
-        (["--posture", "neck=10"], "unknown DOF of figure 'sagittal' 'neck'"),
+        (["--posture", "neck=10"], "unknown name 'neck'"),
         (["--load", "-5N"], "a load must not be negative"),
         (["--load", "heavy"], "'heavy' is not a load"),
         (["--figure", "robot"], "unknown figure 'robot'"),
@@ -144,8 +144,8 @@ def test_seat_height_sets_the_seated_posture():
     )
     out = json.loads(r.stdout)
     assert r.exit_code == 0 and out["seat_force_N"] > 0
-    bad = run("body", "torques", "--agent", "F50", "--figure", "seated", "--seat-height", "1.5")
-    assert bad.exit_code == 2 and "seat height 1.500 m is out of reach" in bad.output
+    bad = run("body", "torques", "--agent", "F50", "--figure", "seated", "--seat-height", "1.1")
+    assert bad.exit_code == 2 and "seat height 1.100 m is out of reach" in bad.output
     none = run("body", "torques", "--agent", "F50", "--seat-height", "0.45")
     assert none.exit_code == 2 and "has no seat" in none.output
 

@@ -15,6 +15,7 @@ from click.testing import CliRunner
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+import sass.write
 from cli import params
 from cli.main import main
 from cli.params import parse_angles, parse_load
@@ -173,7 +174,7 @@ def test_a_failed_write_names_the_option_and_path_and_leaves_no_temp(tmp_path, m
     def fail(src, dst):
         raise OSError(28, "No space left on device", str(src))
 
-    monkeypatch.setattr(params.os, "replace", fail)
+    monkeypatch.setattr(sass.write.os, "replace", fail)
     with pytest.raises(params.CliError) as info:
         params.write_text_atomic(tmp_path / "out.urdf", "x", option="-o")
     assert str(info.value.message) == (
@@ -187,7 +188,7 @@ def test_template_force_leaves_no_temp_file_when_a_write_fails(tmp_path, monkeyp
     assert invoke("sass", "template", str(out)).exit_code == 0
     before = sorted(p.name for p in out.iterdir())
     monkeypatch.setattr(
-        params.os, "replace", lambda s, d: (_ for _ in ()).throw(OSError(5, "I/O error"))
+        sass.write.os, "replace", lambda s, d: (_ for _ in ()).throw(OSError(5, "I/O error"))
     )
     line = one_error(invoke("sass", "template", str(out), "--force"))
     assert line == f"Error: DIRECTORY {out / 'strength.xlsx'}: cannot write the file (I/O error)"
@@ -249,9 +250,6 @@ def test_an_os_error_names_the_file(monkeypatch):
 
 
 # -- agent specs: parsed by sass.agent.agent_from_spec (wired there, not here) ----------------
-AGENT_SPEC = "sass/agent.py agent_from_spec does not call sass.numbers.parse_number yet"
-
-
 @pytest.mark.parametrize("spec", ["male:500", "male:50,mass=1e9", "male:50,fatigue=nan"])
 def test_agent_spec_out_of_range_is_refused(spec):
     line = one_error(
@@ -260,7 +258,6 @@ def test_agent_spec_out_of_range_is_refused(spec):
     assert repr(spec) in line
 
 
-@pytest.mark.xfail(strict=True, reason=AGENT_SPEC)
 @pytest.mark.parametrize(
     "spec", ["male:٥٠", "male:5_0", "male:50,mass=70,mass=80", "male:50,mass=7_0"]
 )
@@ -268,15 +265,13 @@ def test_agent_spec_numbers_are_strict_and_keys_once(spec):
     one_error(invoke("sass", "query", "--agent", spec, "--dof", "knee", "--direction", "flexion"))
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="fatigue=1 leaves no strength: sgm.posture / sgm.report give ratio 0 and "
-    "percent capable ~100 % instead of 0 % (issue 9 item 11)",
-)
 def test_full_fatigue_leaves_no_capacity():
-    out = json.loads(
-        invoke("body", "torques", "--agent", "M50,fatigue=1", "--load", "20N", "--json").output
-    )
+    """fatigue=1: no strength left. Every joint that must act has an infinite ratio (null in
+    JSON) and 0 % capable (the population taken as fatigued as the agent)."""
+    args = ("--agent", "M50,fatigue=1", "--posture", "shoulder=90", "--load", "20N", "--json")
+    out = json.loads(invoke("body", "torques", *args).output)
     assert all(v == 0.0 for v in out["tau_max_Nm"].values())
-    assert all(v == 0.0 for v in out["percent_capable"].values())
-    assert all(v is None or v >= 1e6 for v in out["ratio"].values())
+    acting = [d for d, t in out["tau_Nm"].items() if abs(t) > 1e-9]
+    assert {"shoulder", "elbow", "ankle"} <= set(acting)
+    assert all(out["percent_capable"][d] == 0.0 for d in acting)
+    assert all(out["ratio"][d] is None for d in acting)

@@ -104,7 +104,7 @@ def test_query_velocity_lowers_concentric_strength():
     ("args", "message"),
     [
         (["--agent", "robot:5"], "sex 'robot'"),
-        (["--agent", "female:0"], "percentile 0 is outside (0, 100)"),
+        (["--agent", "female:0"], "percentile '0' is out of range; expected a number in [0.1"),
         (["--agent", "female:5,age=40"], "age '40'; expected one of 18-25, 55-65, >65"),
         (["--agent", "F50", "--dof", "neck"], "unknown DOF 'neck'"),
         (["--agent", "F50", "--direction", "abduction"], "unknown direction of knee 'abduction'"),

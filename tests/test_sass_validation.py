@@ -111,7 +111,7 @@ def test_percentile_outside_open_interval(data_copy, value):
 
 
 def test_percentile_spec_outside_open_interval(db):
-    with pytest.raises(AgentSpecError, match=r"percentile 100 is outside \(0, 100\)"):
+    with pytest.raises(AgentSpecError, match=r"percentile .100. is out of range"):
         agent_from_spec("female:100", db)
 
 
