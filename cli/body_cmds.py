@@ -71,7 +71,7 @@ def torques(spec, figure_name, posture, load_text, seat_height, strict, as_json,
     """Required joint torques of a held posture against the agent's strength."""
     load = parse_load(load_text)
     db = database(data_dir)
-    fig = build_figure(agent_from_spec(spec, db), figure_name)
+    fig = build_figure(agent_from_spec(spec, db=db), figure_name)
     degrees = parse_angles(posture, posture_targets(fig))
     if seat_height is not None and fig.seat is None:
         raise CliError(f"--seat-height: figure {fig.name!r} has no seat; use --figure seated")
@@ -97,7 +97,7 @@ def export() -> None:
 
 def _export(kind, spec, figure_name, output, data_dir):
     db = database(data_dir)
-    fig = build_figure(agent_from_spec(spec, db), figure_name)
+    fig = build_figure(agent_from_spec(spec, db=db), figure_name)
     name = f"{figure_name}_{re.sub(r'[^A-Za-z0-9]+', '_', spec).strip('_')}"
     text = (to_urdf if kind == "urdf" else to_mjcf)(fig.body, name=name)
     write_text_atomic(output, text, option="-o")

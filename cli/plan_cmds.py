@@ -60,7 +60,7 @@ def plan_cmd(task_name, spec, load_text, pe, comfort, hands, static, out_dir, as
         raise click.BadParameter(f"{out_dir} exists and is not a folder", param_hint="--out")
     task = load_task(task_name)
     db = database(data_dir)
-    agent = agent_from_spec(spec, db)
+    agent = agent_from_spec(spec, db=db)
     overrides = {
         "load_N": None if load_text is None else parse_load(load_text),
         "pe": pe,

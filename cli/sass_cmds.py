@@ -65,7 +65,7 @@ def validate(workbooks: tuple[Path, ...], data_dir: Path | None) -> None:
 def query(spec, dof, direction, posture, velocity, side, as_json, data_dir) -> None:
     """Maximum torque of one muscle group of an agent at a posture."""
     db = database(data_dir)
-    agent = agent_from_spec(spec, db)
+    agent = agent_from_spec(spec, db=db)
     db.group(dof, direction)
     pose = parse_posture(posture, db)
     q = posture_vector(pose, db.dofs)
@@ -119,7 +119,7 @@ def show(spec, dataset, posture, as_csv, data_dir) -> None:
             paper1990_rows(db),
         )
     else:
-        agent = agent_from_spec(spec, db)
+        agent = agent_from_spec(spec, db=db)
         pose = parse_posture(posture, db)
         title, rows = figure2_rows(agent, posture_vector(pose, db.dofs))
     if as_csv:
@@ -147,7 +147,7 @@ def curves(spec, dof, posture, output, data_dir) -> None:
     from sass.plots import strength_curves
 
     db = database(data_dir)
-    agent = agent_from_spec(spec, db)
+    agent = agent_from_spec(spec, db=db)
     db.dof_index(dof)
     pose = parse_posture(posture, db)
     if output.is_dir():

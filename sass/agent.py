@@ -334,8 +334,8 @@ class Agent:
 
 # -- building agents --------------------------------------------------------------------
 def make_agent(
-    db: Database | None = None,
     *,
+    db: Database | None = None,
     sex: str = "M",
     percentile: float = 50.0,
     stature_pct: float | None = None,
@@ -408,7 +408,7 @@ _NUMERIC = {
 }
 
 
-def agent_from_spec(spec: str, db: Database | None = None) -> Agent:
+def agent_from_spec(spec: str, *, db: Database | None = None) -> Agent:
     """An agent from ``SEX:PERCENTILE[,key=value...]`` or ``NAME[,key=value...]``.
 
     Keys: ``age`` (18-25, 55-65, >65), ``hand`` (right, left), ``fatigue`` (fatigued fraction in
@@ -481,7 +481,7 @@ def agent_from_spec(spec: str, db: Database | None = None) -> Agent:
                 "(e.g. elbow_flexion)"
             )
     try:
-        return make_agent(db, **kw)
+        return make_agent(db=db, **kw)
     except AgentSpecError as exc:
         raise AgentSpecError(f"agent {spec!r}: {exc}") from None
 

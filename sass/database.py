@@ -1,4 +1,4 @@
-"""The strength and anthropometry database: four workbooks, validated together.
+"""The strength and anthropometry database: five workbooks, validated together.
 
 :func:`load_database` reads ``strength.xlsx``, ``anthropometry.xlsx``, ``fatigue.xlsx`` and
 ``agents.xlsx`` from one folder, checks every cell and every cross-reference, and returns a
@@ -145,11 +145,6 @@ class Database:
             f"direction of {dof}", direction, [g.direction for g in self.groups if g.dof == dof]
         )
 
-    def group_for_torque(self, dof: str, torque: float) -> MuscleGroup:
-        """The group that must act to produce a joint torque of this sign."""
-        sign = 1 if torque >= 0 else -1
-        return next(g for g in self.groups if g.dof == dof and g.sign == sign)
-
     def group_index(self, group: MuscleGroup) -> int:
         return self.groups.index(group)
 
@@ -174,7 +169,7 @@ class Database:
         """An :class:`~sass.agent.Agent` from a spec string or keywords (see there)."""
         from .agent import agent_from_spec, make_agent
 
-        return agent_from_spec(spec, self) if spec is not None else make_agent(self, **kw)
+        return agent_from_spec(spec, db=self) if spec is not None else make_agent(db=self, **kw)
 
 
 # -- loading --------------------------------------------------------------------------------
@@ -217,7 +212,7 @@ def load_database(path: str | Path | None = None, *, files=()) -> Database:
     Parameters
     ----------
     path
-        A folder holding the four workbooks, e.g. one written by ``sgm sass template``.
+        A folder holding the five workbooks, e.g. one written by ``sgm sass template``.
     files
         Single workbook files that replace the folder's file of the same name.
 

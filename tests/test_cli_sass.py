@@ -213,10 +213,10 @@ def test_curve_figure_lines_and_labels(db):
     from sass import agent_from_spec
     from sass.plots import curve_figure
 
-    fig = curve_figure(agent_from_spec("M50", db), "knee", np.zeros(7))
+    fig = curve_figure(agent_from_spec("M50", db=db), "knee", np.zeros(7))
     ax = fig.axes[0]
     labels = [line.get_label() for line in ax.get_lines()]
     assert labels == ["flexion, hip 0°", "flexion, hip 45°", "flexion, hip 90°", "extension"]
     assert "[deg]" in ax.get_xlabel() and "[N·m]" in ax.get_ylabel()
-    elbow = curve_figure(agent_from_spec("F50", db), "elbow", np.zeros(7))
+    elbow = curve_figure(agent_from_spec("F50", db=db), "elbow", np.zeros(7))
     assert elbow.axes[0].get_lines()[0].get_label() == ("flexion, shoulder 0° (= 150°)")

@@ -35,7 +35,7 @@ def test_compartments_sum_to_one_and_stay_non_negative(ma, split, target, f, rr,
 
 
 def test_advance_fatigues_a_working_group_and_only_it(db):
-    agent = agent_from_spec("M50", db)
+    agent = agent_from_spec("M50", db=db)
     work = np.zeros(len(db.groups))
     gi = [g.name for g in db.groups].index("elbow_flexion")
     work[gi] = 0.5
@@ -54,7 +54,7 @@ def test_advance_fatigues_a_working_group_and_only_it(db):
 
 
 def test_advance_starts_from_the_agents_residual(db):
-    agent = agent_from_spec("male:50,fatigue=0.3", db)
+    agent = agent_from_spec("male:50,fatigue=0.3", db=db)
     assert np.allclose(agent.residual, 0.7)
     same = advance(agent, np.zeros(len(db.groups)), 0.0)
     np.testing.assert_allclose(same.residual, 0.7)

@@ -20,13 +20,13 @@ FIGURES = ("sagittal", "sagittal-two-hands", "seated")
 def test_segment_masses_sum_to_body_mass(db, name):
     """de Leva 1996 Table 4 fractions sum to the whole body (± rounding of the table)."""
     for spec in ("F05", "M95"):
-        fig = build_figure(agent_from_spec(spec, db), name)
+        fig = build_figure(agent_from_spec(spec, db=db), name)
         total = fig.body.mass.sum() + fig.body.base_mass
         assert total == pytest.approx(float(fig.agent.mass), rel=2e-3)
 
 
 def test_zero_posture_is_upright_standing(db):
-    fig = build_figure(agent_from_spec("F50", db), "sagittal")
+    fig = build_figure(agent_from_spec("F50", db=db), "sagittal")
     stature = float(fig.agent.stature)
     head = point_position(fig.body, np.zeros(7), "head")
     np.testing.assert_allclose(head, [0, 0, stature], atol=1e-12)
@@ -58,7 +58,7 @@ def test_figures_against_pinocchio(db, name):
     pin = pytest.importorskip("pinocchio")
     rng = np.random.default_rng(11)
     for spec in ("F05", "F50", "M50", "M95", "male:70,age=>65,hand=left"):
-        fig = build_figure(agent_from_spec(spec, db), name)
+        fig = build_figure(agent_from_spec(spec, db=db), name)
         body = fig.body
         model = pin.buildModelFromXML(to_urdf(body, name="check"))
         data = model.createData()
@@ -79,7 +79,7 @@ def test_figures_against_pinocchio(db, name):
 
 def test_ik_reaches_a_shelf(db):
     """IK takes the grip of M50 to a point 0.45 m in front at 1.2 m within 1 mm."""
-    fig = build_figure(agent_from_spec("M50", db), "sagittal")
+    fig = build_figure(agent_from_spec("M50", db=db), "sagittal")
     target = np.array([0.45, float(point_position(fig.body, np.zeros(7), "grip")[1]), 1.2])
     res = solve_ik(fig.body, np.zeros(7), target, "grip")
     assert np.linalg.norm(point_position(fig.body, res.q, "grip") - target) < 1e-3
@@ -88,7 +88,7 @@ def test_ik_reaches_a_shelf(db):
 
 @pytest.mark.parametrize("height", [0.38, 0.45, 0.60])
 def test_seated_posture_puts_the_seat_at_the_height(db, height):
-    fig = build_figure(agent_from_spec("M50", db), "seated")
+    fig = build_figure(agent_from_spec("M50", db=db), "seated")
     q = seated_posture(fig, height)
     assert point_position(fig.body, q, "seat")[2] == pytest.approx(height, abs=1e-12)
     upper = point_position(fig.body, q, "upper_trunk") - point_position(fig.body, q, "seat")
@@ -102,7 +102,7 @@ def test_figure_strength_equals_the_group_by_group_loop(db):
     joint's side and times its limbs (two arms: handedness differs by side)."""
     rng = np.random.default_rng(3)
     for name in ("sagittal", "sagittal-two-hands", "seated"):
-        fig = build_figure(agent_from_spec("dancer", db), name)
+        fig = build_figure(agent_from_spec("dancer", db=db), name)
         q = rng.uniform(fig.body.lower, fig.body.upper, (6, len(fig.joints)))
         both = fig.strength(q)
         for i, j in enumerate(fig.joints):

@@ -22,7 +22,7 @@ AT = STRATEGIES.index("available_torque")
 
 
 def lift(db, spec, task, load, pe):
-    r = plan(load_task(task), agent_from_spec(spec, db), load_N=load, pe=pe)
+    r = plan(load_task(task), agent_from_spec(spec, db=db), load_N=load, pe=pe)
     return r, r.summary().iloc[0]
 
 
@@ -111,7 +111,7 @@ def test_a9_a11_rising_from_a_chair_leans_forward_then_stands(db):
     """A9-A11: "a force trajectory represents its body weight. Figure A10 shows the body
     leaning forward to balance his weight (a consequence of Reducing Moment) and to reach a
     goal, the position of his upper torso when standing"."""
-    r = plan(load_task("rise-from-chair"), agent_from_spec("M50", db))
+    r = plan(load_task("rise-from-chair"), agent_from_spec("M50", db=db))
     s = r.summary().iloc[0]
     assert s["status"] == "reached"
     k = s["steps"]

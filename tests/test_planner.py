@@ -19,7 +19,7 @@ AT, RM, PB = (STRATEGIES.index(s) for s in ("available_torque", "reducing_moment
 @pytest.fixture(scope="module")
 def batch(db):
     """Two agents × two tasks of the sagittal figure, static mode (torques = the monitor's)."""
-    agents = stack([agent_from_spec("M50", db), agent_from_spec("F50", db)])
+    agents = stack([agent_from_spec("M50", db=db), agent_from_spec("F50", db=db)])
     tasks = [load_task("lift-middle-shelf"), load_task("lift-top-shelf").with_(load_N=45.0)]
     return plan(tasks, agents, mode="static")
 
@@ -87,7 +87,7 @@ def test_batch_equals_single_runs(db, batch):
     for i, (spec, task) in enumerate(
         [("M50", tasks[0]), ("M50", tasks[1]), ("F50", tasks[0]), ("F50", tasks[1])]
     ):
-        one = plan(task, agent_from_spec(spec, db), mode="static")
+        one = plan(task, agent_from_spec(spec, db=db), mode="static")
         k = int(one.steps[0])
         assert batch.steps[i] == k and batch.status[i] == one.status[0]
         np.testing.assert_allclose(batch.q[i, : k + 1], one.q[0], atol=1e-9)
@@ -98,7 +98,7 @@ def test_batch_equals_single_runs(db, batch):
 def test_a_step_has_the_torques_of_assess_posture(db, batch):
     """One strength and torque path: the planner's recorded torques and τmax at a step equal
     those of ``assess_posture`` (``sgm body torques``) at the same posture and load."""
-    fig = build_figure(agent_from_spec("F50", db), "sagittal")
+    fig = build_figure(agent_from_spec("F50", db=db), "sagittal")
     for k in (0, 7, int(batch.steps[2])):
         r = assess_posture(fig, batch.q[2, k], float(batch.load[2, k]))
         np.testing.assert_allclose(batch.tau[2, k], r.tau, rtol=1e-12, atol=1e-9)
@@ -107,7 +107,7 @@ def test_a_step_has_the_torques_of_assess_posture(db, batch):
 
 
 def test_monitor_comfort_is_the_largest_ratio(db):
-    fig = build_figure(agent_from_spec("M50", db), "sagittal")
+    fig = build_figure(agent_from_spec("M50", db=db), "sagittal")
     q = fig.posture({"hip": 40, "lumbar": 20, "shoulder": 60, "elbow": 30})
     c = condition(fig, q, 20.0, comfort_level=0.5, stress_lock=0.9, effectors=("grip",))
     r = assess_posture(fig, q, 20.0)
@@ -119,21 +119,21 @@ def test_monitor_comfort_is_the_largest_ratio(db):
 def test_dynamic_mode_respects_the_torque_limits_and_stops_at_the_goal(db):
     """Rate control (eq. 3, 9-15): from rest to rest, |τ| within cl·τmax wherever the static
     torque fits, and joint rates zero at both ends."""
-    r = plan(load_task("lift-bottom-shelf"), agent_from_spec("M50", db), mode="dynamic")
+    r = plan(load_task("lift-bottom-shelf"), agent_from_spec("M50", db=db), mode="dynamic")
     k = int(r.steps[0])
     assert r.status[0] == "reached" and r.mode[0] == "dynamic"
     np.testing.assert_allclose(r.qdot[0, 0], 0.0, atol=1e-12)
     np.testing.assert_allclose(r.qdot[0, k], 0.0, atol=1e-12)
     assert np.all(np.diff(r.t[0, : k + 1]) >= 0) and r.t[0, k] > 0.5
     assert r.comfort[0, : k + 1].max() <= 0.5 + 1e-6
-    static = plan(load_task("lift-bottom-shelf"), agent_from_spec("M50", db), mode="static")
+    static = plan(load_task("lift-bottom-shelf"), agent_from_spec("M50", db=db), mode="static")
     np.testing.assert_allclose(static.q, r.q)  # the same path, timed differently
     assert not np.allclose(static.tau[0, : k + 1], r.tau[0, : k + 1])
 
 
 def test_auto_mode_follows_the_load(db):
     """The paper: a light load is fast (dynamic), heavy loads are slow (static)."""
-    m50 = agent_from_spec("M50", db)
+    m50 = agent_from_spec("M50", db=db)
     light = plan(load_task("lift-bottom-shelf"), m50, load_N=10.0, max_steps=1)
     heavy = plan(load_task("lift-bottom-shelf"), m50, load_N=45.0, max_steps=1)
     assert light.mode[0] == "dynamic" and heavy.mode[0] == "static"
@@ -153,7 +153,7 @@ def test_every_plan_ends_within_its_step_cap(db, sex, pct, load, pe, cl, goal_x,
     """Termination, proven over random agents, loads, goals, pe and cl: every plan returns a
     status and a reason within the cap, with finite numbers only."""
     task = load_task("lift-middle-shelf").with_(goal=(goal_x, goal_z), max_steps=40)
-    r = plan(task, agent_from_spec(f"{sex}:{pct}", db), load_N=load, pe=pe, comfort=cl)
+    r = plan(task, agent_from_spec(f"{sex}:{pct}", db=db), load_N=load, pe=pe, comfort=cl)
     assert r.status[0] in ("reached", "aborted", "step_limit")
     assert r.steps[0] <= 40 and r.reason[0]
     for name in ("t", "q", "tau", "tau_max", "ratio", "comfort", "hand"):

@@ -22,7 +22,7 @@ def test_shoulder_torque_by_hand(db):
     other segments stand vertically above the ankle): 44.917 N·m for M50's 84.345 kg (the
     log-normal median of ANSUR II), 45.107 N·m for 85.5 kg.
     """
-    fig = build_figure(agent_from_spec("M50", db), "sagittal")
+    fig = build_figure(agent_from_spec("M50", db=db), "sagittal")
     r = assess_posture(fig, fig.posture({"shoulder": 90}), 45.0)
     assert r.hand_position[0] == pytest.approx(0.69003, abs=2e-5)
     mass = float(fig.agent.mass_kg)
@@ -33,7 +33,7 @@ def test_shoulder_torque_by_hand(db):
 
 
 def test_more_load_more_torque_and_lower_capability(db):
-    fig = build_figure(agent_from_spec("M50", db), "sagittal")
+    fig = build_figure(agent_from_spec("M50", db=db), "sagittal")
     q = fig.posture({"hip": 40, "lumbar": 20, "shoulder": 60, "elbow": 30})
     light, heavy = assess_posture(fig, q, 20.0), assess_posture(fig, q, 200.0)
     assert np.all(np.abs(heavy.tau) >= np.abs(light.tau) - 1e-12)
@@ -41,14 +41,14 @@ def test_more_load_more_torque_and_lower_capability(db):
 
 
 def test_balance_lost_when_leaning_far_forward(db):
-    fig = build_figure(agent_from_spec("M50", db), "sagittal")
+    fig = build_figure(agent_from_spec("M50", db=db), "sagittal")
     upright = assess_posture(fig, fig.posture({}), 0.0)
     lean = assess_posture(fig, fig.posture({"ankle": 15, "hip": 60, "shoulder": 90}), 150.0)
     assert bool(upright.balanced) and not bool(lean.balanced)
 
 
 def test_two_hands_share_the_load_and_handedness_matters(db):
-    right = build_figure(agent_from_spec("M50", db), "sagittal-two-hands")
+    right = build_figure(agent_from_spec("M50", db=db), "sagittal-two-hands")
     q = right.posture({"shoulder": 90, "elbow": 20})
     assert q[right.dofs.index("shoulder_r")] == q[right.dofs.index("shoulder_l")]
     r = assess_posture(right, q, 60.0)
@@ -56,7 +56,7 @@ def test_two_hands_share_the_load_and_handedness_matters(db):
     assert r.tau[i] == pytest.approx(r.tau[j])
     assert r.ratio[j] > r.ratio[i]  # the non-dominant left wrist is weaker (Petersen 1989)
     one = assess_posture(
-        build_figure(agent_from_spec("M50", db), "sagittal"),
+        build_figure(agent_from_spec("M50", db=db), "sagittal"),
         np.radians([0, 0, 0, 0, 90, 20, 0]),
         30.0,
     )
@@ -64,7 +64,7 @@ def test_two_hands_share_the_load_and_handedness_matters(db):
 
 
 def test_seated_seat_carries_weight(db):
-    fig = build_figure(agent_from_spec("F50", db), "seated")
+    fig = build_figure(agent_from_spec("F50", db=db), "seated")
     r = assess_posture(fig, fig.posture({"knee": 90, "hip": 90}), 0.0)
     weight = 9.81 * float(fig.agent.mass)
     assert 0.4 * weight < float(r.seat_force_N) <= weight

@@ -23,7 +23,7 @@ def test_anderson2007_peak_torque_young_man(db, dof, direction, c3, expected):
     Peak torque = c1·m·g·h for a 73 kg, 1.74 m young man: hip extension 0.161 → 201 N·m,
     knee extension 0.163 → 203 N·m (data-sources.md §1.1, printed to 1 N·m).
     """
-    a = agent_from_spec("male:50,stature=1.74,mass=73", db)
+    a = agent_from_spec("male:50,stature=1.74,mass=73", db=db)
     q = posture(db, **{dof: np.degrees(c3)})
     assert a.tau_max(dof, direction, q) == pytest.approx(expected, abs=0.6)
 
@@ -33,7 +33,7 @@ def test_anderson2007_plantarflexion_off_peak(db):
     peak (118 N·m for 73 kg, 1.74 m) lies beyond the 20° dorsiflexion limit, so at 15° the
     torque is 0.095·m·g·h·cos(1.391·(0.2618 − 0.408)) = 118.38·0.9794 = 115.9 N·m (knee
     straight)."""
-    a = agent_from_spec("male:50,stature=1.74,mass=73", db)
+    a = agent_from_spec("male:50,stature=1.74,mass=73", db=db)
     tau = a.tau_max("ankle", "plantarflexion", posture(db, ankle=15))
     assert tau == pytest.approx(
         0.095 * 73 * 9.81 * 1.74 * np.cos(1.391 * (np.radians(15) - 0.408))
@@ -52,7 +52,7 @@ def test_anderson2007_percentile_uses_pooled_c1_sd(db):
     cv1 = np.sqrt((1 + 0.25**2) / (1 + var / mean**2) - 1)
     c = db.resolved[("hip_extension", "M", "18-25")].model
     assert c.c1 == 0.161 and c.c1_sd == pytest.approx(cv1 * 0.161, abs=1e-6)
-    a = agent_from_spec("male:50,stature=1.74,mass=73,strength_pct=5", db)
+    a = agent_from_spec("male:50,stature=1.74,mass=73,strength_pct=5", db=db)
     q = posture(db, hip=np.degrees(0.932))
     expected = (0.161 - 1.644853 * cv1 * 0.161) * 73 * 9.81 * 1.74
     assert a.tau_max("hip", "extension", q) == pytest.approx(expected, rel=1e-4)
@@ -105,7 +105,7 @@ def test_deleva1996_mass_fractions_sum_to_body(db):
 def test_ansur2_percentile_statures(db, spec, published_m):
     """ANSUR II (Gordon et al. 2014) empirical percentiles, computed from the public data
     (data-sources.md §3.3a): the normal model mean + z·SD lies within 0.5 % of them."""
-    assert float(agent_from_spec(spec, db).stature_m) == pytest.approx(published_m, rel=0.005)
+    assert float(agent_from_spec(spec, db=db).stature_m) == pytest.approx(published_m, rel=0.005)
 
 
 def test_tsunoda1993_elbow_flexion_by_sex(db):
@@ -113,8 +113,8 @@ def test_tsunoda1993_elbow_flexion_by_sex(db):
     SE 4.3, so SD 18.2) and 35.4 N·m at 90° (15 women, SE 2.4, SD 9.3). The population mean and
     SD of each sex at those angles reproduce them; the 50th-percentile agent (median body and
     median normalised strength) lies within 1 % of the mean."""
-    m = agent_from_spec("M50", db).strength("elbow", "flexion", posture(db, elbow=60))
-    f = agent_from_spec("F50", db).strength("elbow", "flexion", posture(db, elbow=90))
+    m = agent_from_spec("M50", db=db).strength("elbow", "flexion", posture(db, elbow=60))
+    f = agent_from_spec("F50", db=db).strength("elbow", "flexion", posture(db, elbow=90))
     assert (float(m.mean), float(m.sd)) == (
         pytest.approx(69.5, abs=0.01),
         pytest.approx(18.2, abs=0.01),
@@ -129,7 +129,7 @@ def test_tsunoda1993_elbow_flexion_by_sex(db):
 
 def test_delp1996_wrist_flexion(db):
     """Delp et al. (1996): wrist flexion 12.2 ± 3.7 N·m at 40° flexion (10 men)."""
-    s = agent_from_spec("M50", db).strength("wrist", "flexion", posture(db, wrist=40))
+    s = agent_from_spec("M50", db=db).strength("wrist", "flexion", posture(db, wrist=40))
     assert (float(s.mean), float(s.sd)) == (
         pytest.approx(12.2, abs=0.01),
         pytest.approx(3.7, abs=0.01),
@@ -139,7 +139,7 @@ def test_delp1996_wrist_flexion(db):
 def test_delp1996_wrist_extension_grid(db):
     """Delp et al. (1996) J Biomech 29:1371: wrist extension 7.1 ± 2.1 N·m, flat from 30°
     flexion to 70° extension (men)."""
-    s = agent_from_spec("M50", db).strength("wrist", "extension", posture(db, wrist=-20))
+    s = agent_from_spec("M50", db=db).strength("wrist", "extension", posture(db, wrist=-20))
     assert (float(s.tau_max), float(s.sd)) == (pytest.approx(7.1), pytest.approx(2.1))
 
 

@@ -27,7 +27,7 @@ def mid_rom(db):
 def test_percentile_agents_at_their_percentile(db, high, mid, sign):
     """For every group, M95/M50 and F05/F50 of τmax are 1 ± 1.645·CV, the CV = SD/mean of the
     population of that sex at the same posture (computed, not typed in)."""
-    a, b = agent_from_spec(high, db), agent_from_spec(mid, db)
+    a, b = agent_from_spec(high, db=db), agent_from_spec(mid, db=db)
     q = mid_rom(db)
     for g in db.groups:
         s = b.strength(g.dof, g.direction, q, warn=False)
@@ -40,7 +40,7 @@ def test_percentile_agents_at_their_percentile(db, high, mid, sign):
 @pytest.mark.parametrize(("spec", "pct"), [("M95", 95), ("F05", 5), ("M50", 50), ("F50", 50)])
 def test_percent_capable_of_own_strength(db, spec, pct):
     """The share of the agent's population stronger than the agent is 100 − its percentile."""
-    a = agent_from_spec(spec, db)
+    a = agent_from_spec(spec, db=db)
     for g in db.groups:
         s = a.strength(g.dof, g.direction, posture(db, knee=60, hip=30), warn=False)
         assert float(s.percent_capable(s.tau_max)) == pytest.approx(100 - pct, abs=1e-6)
@@ -48,8 +48,8 @@ def test_percent_capable_of_own_strength(db, spec, pct):
 
 def test_body_size_percentile_only_sizes_the_body(db):
     """male:50,stature_pct=95 is a tall, heavy man of median absolute strength."""
-    big = agent_from_spec("male:50,stature_pct=95", db)
-    m50 = agent_from_spec("M50", db)
+    big = agent_from_spec("male:50,stature_pct=95", db=db)
+    m50 = agent_from_spec("M50", db=db)
     q = posture(db, hip=40)
     assert float(big.stature_m) > float(m50.stature_m)
     assert float(big.tau_max("hip", "extension", q)) == pytest.approx(
@@ -65,7 +65,7 @@ def test_strength_finite_and_positive_over_the_whole_rom(db):
     lo = np.array([db.rom[d][0] for d in db.dofs])
     hi = np.array([db.rom[d][1] for d in db.dofs])
     for name in db.agents:
-        a = agent_from_spec(name, db)
+        a = agent_from_spec(name, db=db)
         for g in db.groups:
             q = lo + (hi - lo) * rng.random((n, len(db.dofs)))
             i = db.dof_index(g.dof)
@@ -80,7 +80,7 @@ def test_extrapolated_is_data_and_only_rom_warns(db):
     """Hip flexion above Anderson's measured range (the fit down to 25 % of its peak, up to
     about 90°) is extrapolated flat, reported in ``extrapolated`` without a warning; a posture
     outside the range of motion warns."""
-    a = agent_from_spec("M50", db)
+    a = agent_from_spec("M50", db=db)
     with warnings.catch_warnings():
         warnings.simplefilter("error", RangeWarning)
         s = a.strength("hip", "flexion", np.stack([posture(db, hip=60), posture(db, hip=120)]))
@@ -100,7 +100,7 @@ def test_elbow_flexion_follows_tsunoda1993(db):
     """Tsunoda et al. 1993: men peak 69.5 N·m at 60° and 20 % lower at 105° (tested at 15-105°);
     women peak 35.4 N·m at 90°. The population means hold these points and the shape falls
     below the peak near full extension."""
-    m, f = agent_from_spec("M50", db), agent_from_spec("F50", db)
+    m, f = agent_from_spec("M50", db=db), agent_from_spec("F50", db=db)
 
     def mean(a, deg):
         return float(a.strength("elbow", "flexion", posture(db, elbow=deg)).mean)
@@ -117,7 +117,7 @@ def test_elbow_flexion_follows_tsunoda1993(db):
 def test_shoulder_flexion_follows_koski_mcgill1994(db):
     """Koski & McGill 1994: men 89.9 N·m at 0° and 68.6 N·m at 45° (falls as the arm rises),
     women about half."""
-    m, f = agent_from_spec("M50", db), agent_from_spec("F50", db)
+    m, f = agent_from_spec("M50", db=db), agent_from_spec("F50", db=db)
     for deg, tau in ((0, 89.9), (45, 68.6)):
         q = posture(db, shoulder=deg)
         assert float(m.strength("shoulder", "flexion", q).mean) == pytest.approx(tau, abs=0.01)
@@ -128,7 +128,7 @@ def test_lumbar_follows_chaffin1999_and_yabut1987(db):
     """Chaffin et al. 1999 Table 4.5: men's torso extension 288, 232, 171 N·m at 20, 40, 60°
     of flexion. Women's extension and flexion lie inside Yabut 1987's ranges (38-168 and
     19-109 N·m) at every trunk angle."""
-    m, f = agent_from_spec("M50", db), agent_from_spec("F50", db)
+    m, f = agent_from_spec("M50", db=db), agent_from_spec("F50", db=db)
     for deg, tau in ((20, 288.0), (40, 232.0), (60, 171.0)):
         s = m.strength("lumbar", "extension", posture(db, lumbar=deg))
         assert float(s.mean) == pytest.approx(tau, abs=0.01)
@@ -148,7 +148,7 @@ def test_lumbar_follows_chaffin1999_and_yabut1987(db):
 )
 def test_female_to_male_ratios_match_the_literature(db, dof, direction, lo, hi):
     """F50/M50 population means over the whole range of motion lie in the published range."""
-    m, f = agent_from_spec("M50", db), agent_from_spec("F50", db)
+    m, f = agent_from_spec("M50", db=db), agent_from_spec("F50", db=db)
     a, b = db.rom[dof]
     q = np.zeros((60, len(db.dofs)))
     q[:, db.dof_index(dof)] = np.linspace(a, b, 60)
@@ -160,7 +160,7 @@ def test_anderson_cells_use_the_pooled_cv(db):
     """Anderson's cells hold 3-7 people, so their spread is Benfica 2018's pooled CV 0.25 of
     absolute strength (20.1-30 %): the population CV at the peak is 0.25 for both sexes."""
     for spec in ("M50", "F50"):
-        s = agent_from_spec(spec, db).strength("knee", "extension", posture(db, knee=65))
+        s = agent_from_spec(spec, db=db).strength("knee", "extension", posture(db, knee=65))
         assert float(s.sd / s.mean) == pytest.approx(0.25, abs=1e-4)
 
 
@@ -170,7 +170,7 @@ def test_anderson_cells_use_the_pooled_cv(db):
 def test_lognormal_mass_matches_ansur_percentiles(db, spec, mass):
     """ANSUR II empirical mass percentiles (data-sources.md §3.3): the log-normal with the
     published mean and SD places P5/P50/P95 within 0.5 %; stature and mass share a percentile."""
-    a = agent_from_spec(spec, db)
+    a = agent_from_spec(spec, db=db)
     assert float(a.mass_kg) == pytest.approx(mass, rel=0.005)
     assert float(a.stature_percentile) == pytest.approx(float(a.strength_percentile))
 
@@ -193,13 +193,13 @@ def test_weight_bearing_ankle_range(db):
     assert np.degrees(db.rom["ankle"]) == pytest.approx((-50, 38))
     with warnings.catch_warnings():
         warnings.simplefilter("error", RangeWarning)
-        agent_from_spec("F50", db).tau_max("ankle", "plantarflexion", posture(db, ankle=37))
+        agent_from_spec("F50", db=db).tau_max("ankle", "plantarflexion", posture(db, ankle=37))
 
 
 def test_paper1990_agent_reproduces_figure2(db):
     """Lee et al. 1990, Figure 2: at each row's posture, the paper1990 agent's τmax of every
     group that the database has equals the printed strength (ft·lb, 2 decimals)."""
-    a = agent_from_spec("paper1990", db)
+    a = agent_from_spec("paper1990", db=db)
     names = {g.name for g in db.groups}
     checked = 0
     for r in db.paper1990:

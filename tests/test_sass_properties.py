@@ -36,7 +36,7 @@ def random_posture(db, rng, n=()):
 def test_strength_rises_with_percentile(db, p1, p2, seed, sex):
     lo, hi = sorted((p1, p2))
     q = random_posture(db, np.random.default_rng(seed))
-    weak, strong = (agent_from_spec(f"{sex}:{p}", db) for p in (lo, hi))
+    weak, strong = (agent_from_spec(f"{sex}:{p}", db=db) for p in (lo, hi))
     for g in db.groups:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RangeWarning)
@@ -47,7 +47,7 @@ def test_men_stronger_than_women_at_every_peak(db):
     """Men are 1.5-2x stronger in most groups (Danneskiold-Samsøe 2009); every group's best
     torque over the range of motion is higher for M50 than for F50. The lowest ratio, 0.29, is
     lumbar flexion: Yabut 1987's women against Chaffin's men / 1.3 (docs/data.md)."""
-    m, f = agent_from_spec("M50", db), agent_from_spec("F50", db)
+    m, f = agent_from_spec("M50", db=db), agent_from_spec("F50", db=db)
     rng = np.random.default_rng(1)
     Q = random_posture(db, rng, 4000)
     with warnings.catch_warnings():
@@ -63,7 +63,7 @@ def test_knee_extension_falls_with_age(db, sex):
     orders c1 18-25 > 55-65 > >65 for both sexes."""
     q = posture(db, knee=65)
     taus = [
-        agent_from_spec(f"{sex}:50,age={a}", db).tau_max("knee", "extension", q)
+        agent_from_spec(f"{sex}:50,age={a}", db=db).tau_max("knee", "extension", q)
         for a in ("18-25", "55-65", ">65")
     ]
     assert taus[0] > taus[1] > taus[2]
@@ -75,7 +75,7 @@ def test_upper_body_falls_with_age(db, dof):
     q = posture(db, **{dof: 20})
     for sex in ("male", "female"):
         t = [
-            agent_from_spec(f"{sex}:50,age={a}", db).tau_max(dof, "flexion", q)
+            agent_from_spec(f"{sex}:50,age={a}", db=db).tau_max(dof, "flexion", q)
             for a in ("18-25", "55-65", ">65")
         ]
         assert t[0] > t[1] > t[2]
@@ -83,7 +83,7 @@ def test_upper_body_falls_with_age(db, dof):
 
 def test_plantarflexion_weaker_with_knee_flexed(db):
     """Fugl-Meyer et al. 1980: about 15 % lower with the knee flexed."""
-    a = agent_from_spec("M50", db)
+    a = agent_from_spec("M50", db=db)
     straight = a.tau_max("ankle", "plantarflexion", posture(db, knee=0))
     bent = a.tau_max("ankle", "plantarflexion", posture(db, knee=90))
     assert bent / straight == pytest.approx(0.85)
@@ -92,14 +92,14 @@ def test_plantarflexion_weaker_with_knee_flexed(db):
 
 def test_knee_flexion_lowest_with_hip_extended(db):
     """Guex 2012: hamstring torque lower at hip 0° than at any other angle, greatest at 90°."""
-    a = agent_from_spec("F50", db)
+    a = agent_from_spec("F50", db=db)
     t = [a.tau_max("knee", "flexion", posture(db, knee=45, hip=h)) for h in (0, 30, 60, 90)]
     assert t[0] == min(t) and t[3] == max(t)
 
 
 def test_elbow_flexion_best_near_75_deg_shoulder(db):
     """Moon et al. 2013: largest elbow-flexion force at 75° shoulder flexion (of 30-90°)."""
-    a = agent_from_spec("M50", db)
+    a = agent_from_spec("M50", db=db)
     t = {
         s: a.tau_max("elbow", "flexion", posture(db, elbow=90, shoulder=s))
         for s in (30, 45, 60, 75, 90)
@@ -109,7 +109,7 @@ def test_elbow_flexion_best_near_75_deg_shoulder(db):
 
 def test_fatigue_scales_strength(db):
     q = posture(db, knee=40, elbow=70)
-    rested, tired = agent_from_spec("M50", db), agent_from_spec("M50,fatigue=0.3", db)
+    rested, tired = agent_from_spec("M50", db=db), agent_from_spec("M50,fatigue=0.3", db=db)
     for g in db.groups:
         assert tired.tau_max(g.dof, g.direction, q) == pytest.approx(
             0.7 * rested.tau_max(g.dof, g.direction, q)
@@ -124,11 +124,11 @@ def test_fatigue_scales_strength(db):
 
 def test_multiplier_and_handedness(db):
     q = posture(db, elbow=90)
-    base = agent_from_spec("M50", db)
-    assert agent_from_spec("M50,elbow_flexion=1.2", db).tau_max(
+    base = agent_from_spec("M50", db=db)
+    assert agent_from_spec("M50,elbow_flexion=1.2", db=db).tau_max(
         "elbow", "flexion", q
     ) == pytest.approx(1.2 * base.tau_max("elbow", "flexion", q))
-    lefty = agent_from_spec("male:50,hand=left", db)
+    lefty = agent_from_spec("male:50,hand=left", db=db)
     # Left-handers: elbow flexion 8 % higher on the non-dominant right side.
     r = lefty.tau_max("elbow", "flexion", q, side="right")
     assert lefty.tau_max("elbow", "flexion", q, side="left") == pytest.approx(r / 1.08, rel=1e-3)
@@ -152,7 +152,7 @@ def test_velocity_factor_anderson_definitions():
 
 
 def test_concentric_velocity_lowers_strength(db):
-    a = agent_from_spec("M50", db)
+    a = agent_from_spec("M50", db=db)
     q = posture(db, knee=60)
     qd = np.zeros(len(db.dofs))
     qd[db.dof_index("knee")] = -2.0  # extending: concentric for the extensors (torque sign −)
@@ -194,7 +194,7 @@ def test_pchip_agrees_with_scipy():
 
 
 def test_clamps_and_reports_outside_range(db):
-    a = agent_from_spec("M50", db)
+    a = agent_from_spec("M50", db=db)
     edge = a.tau_max("knee", "flexion", posture(db, knee=130, hip=90))
     with pytest.warns(RangeWarning, match="clamped"):
         beyond = a.tau_max("knee", "flexion", posture(db, knee=160, hip=90))
@@ -226,14 +226,14 @@ def test_population_batch_shapes_and_equality(db):
 
 
 def test_stack_of_named_agents(db):
-    pop = stack([agent_from_spec(n, db) for n in ("F05", "F50", "M50", "M95")])
+    pop = stack([agent_from_spec(n, db=db) for n in ("F05", "F50", "M50", "M95")])
     q = posture(db, shoulder=90, elbow=30)
     t = pop.tau_max("shoulder", "flexion", q)
     assert t.shape == (4,) and np.all(np.diff(t) > 0)
 
 
 def test_percent_capable(db):
-    a = agent_from_spec("F50", db)
+    a = agent_from_spec("F50", db=db)
     s = a.strength("elbow", "flexion", posture(db, elbow=90))
     assert s.percent_capable(s.mean) == pytest.approx(50.0)
     assert s.percent_capable(s.mean + 1.6448536 * s.sd) == pytest.approx(5.0, abs=1e-4)
@@ -244,7 +244,7 @@ def test_passive_riener_edrich_worked_values(db):
     """Riener & Edrich 1999 as coded (data-sources.md §7.1.3, worked values [computed]):
     hip (h 90, k 0) −51.4; hip (90, 90) +0.3; knee (h 0, k 0) 10.4; knee (h 90, k 0) 47.0;
     ankle (a 20, k 0) −42.4; ankle (20, 90) −7.3 N·m."""
-    a = make_agent(db)
+    a = make_agent(db=db)
     cases = [
         ("hip", dict(hip=90, knee=0), -51.4),
         ("hip", dict(hip=90, knee=90), 0.3),
@@ -275,7 +275,7 @@ def test_population_mean_and_sd_match_a_sampled_population(db, dof, direction, d
     pop = sample_population(40_000, seed=9, sexes=("female",), db=db)
     q = posture(db, **{dof: deg})
     taus = pop.tau_max(dof, direction, q)
-    s = agent_from_spec("F50", db).strength(dof, direction, q)
+    s = agent_from_spec("F50", db=db).strength(dof, direction, q)
     assert taus.mean() == pytest.approx(float(s.mean), rel=0.01)
     assert taus.std() == pytest.approx(float(s.sd), rel=0.03)
     share = 100 * np.mean(taus > 0.8 * float(s.mean))

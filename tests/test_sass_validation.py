@@ -112,7 +112,7 @@ def test_percentile_outside_open_interval(data_copy, value):
 
 def test_percentile_spec_outside_open_interval(db):
     with pytest.raises(AgentSpecError, match=r"percentile .100. is out of range"):
-        agent_from_spec("female:100", db)
+        agent_from_spec("female:100", db=db)
 
 
 def test_unit_that_does_not_match(data_copy):
@@ -197,7 +197,7 @@ def test_loading_never_writes(data_copy):
     digest = {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in data_copy.iterdir()}
     mtimes = {p.name: p.stat().st_mtime_ns for p in data_copy.iterdir()}
     db = load_database(data_copy)
-    agent_from_spec("M50", db).tau_max("knee", "flexion", [0.1] * 7)
+    agent_from_spec("M50", db=db).tau_max("knee", "flexion", [0.1] * 7)
     assert {
         p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in data_copy.iterdir()
     } == digest
@@ -260,7 +260,7 @@ def test_two_dimensional_grid_from_a_workbook(data_copy):
         if nbs[f"A{r}"].value == "elbow":
             nbs.delete_rows(r)
     wb.save(path)
-    a = agent_from_spec("F50", load_database(data_copy))
+    a = agent_from_spec("F50", db=load_database(data_copy))
     for (own, nb), tau in points.items():
         s = a.strength("elbow", "flexion", np.radians([0, 0, 0, 0, nb, own, 0]))
         assert (float(s.tau_max), float(s.sd)) == (pytest.approx(tau), pytest.approx(0.2 * tau))
@@ -314,8 +314,8 @@ def test_sex_factor_on_a_curve_keeps_the_absolute_ratio(data_copy):
     wb.save(path)
     db = load_database(data_copy)
     q = np.radians([0, 0, 0, 0, 0, 60, 0])
-    f = agent_from_spec("F50", db).strength("elbow", "flexion", q)
-    m = agent_from_spec("M50", db).strength("elbow", "flexion", q)
+    f = agent_from_spec("F50", db=db).strength("elbow", "flexion", q)
+    m = agent_from_spec("M50", db=db).strength("elbow", "flexion", q)
     assert float(f.mean / m.mean) == pytest.approx(round(35.4 / 69.5, 4), rel=1e-9)
 
 

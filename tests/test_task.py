@@ -71,12 +71,12 @@ def test_bad_fields_name_the_file_and_the_field(tmp_path, old, new, field):
 def test_unknown_dof_is_refused_against_the_figure(tmp_path, db):
     p = write(tmp_path, GOOD.replace("shoulder = 40", "shouldr = 40"))
     with pytest.raises(TaskError, match=r"\[start\] posture_deg: unknown DOF 'shouldr'"):
-        plan(load_task(p), agent_from_spec("M50", db))
+        plan(load_task(p), agent_from_spec("M50", db=db))
 
 
 def test_goal_out_of_reach_aborts_at_once_with_the_reason(tmp_path, db):
     p = write(tmp_path, GOOD.replace("position = [0.3, 1.2]", "position = [1.5, 2.5]"))
-    r = plan(load_task(p), agent_from_spec("M50", db))
+    r = plan(load_task(p), agent_from_spec("M50", db=db))
     assert r.status[0] == "aborted" and r.steps[0] == 0
     assert "out of reach" in r.reason[0]
 
@@ -101,7 +101,7 @@ def test_a_load_that_changes_with_height_is_planned(tmp_path, db):
     text = GOOD.replace(
         "weight_N = 10", 'kind = "table"\nover = "height_m"\nx = [0.8, 1.2]\nweight_N = [30, 10]'
     )
-    r = plan(load_task(write(tmp_path, text)), agent_from_spec("M50", db), mode="static")
+    r = plan(load_task(write(tmp_path, text)), agent_from_spec("M50", db=db), mode="static")
     k = int(r.steps[0])
     z = r.hand[0, : k + 1, 2]
     np.testing.assert_allclose(r.load[0, : k + 1], np.interp(z, [0.8, 1.2], [30, 10]))
@@ -114,7 +114,7 @@ def test_a_load_over_time_follows_the_plans_clock(tmp_path, db):
     text = GOOD.replace(
         "weight_N = 10", 'kind = "linear"\nover = "time_s"\nweight_N = [20]\nslope = -2.0'
     ).replace("[limits]", "[limits]\nmode = 'static'")
-    r = plan(load_task(write(tmp_path, text)), agent_from_spec("M50", db))
+    r = plan(load_task(write(tmp_path, text)), agent_from_spec("M50", db=db))
     k = int(r.steps[0])
     expected = np.maximum(20 - 2.0 * r.t[0, : k + 1], 0)
     np.testing.assert_allclose(r.load[0, : k + 1], expected, atol=0.01)

@@ -1733,7 +1733,7 @@ def paper1990_multipliers(folder: Path) -> dict[str, float]:
     from sass.report import paper1990_posture
 
     db = load_database(folder)
-    m50 = agent_from_spec("M50", db)
+    m50 = agent_from_spec("M50", db=db)
     names = {g.name for g in db.groups}
     out = {}
     for r in db.paper1990:
