@@ -15,8 +15,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 from openpyxl import load_workbook
+from openpyxl.utils import get_column_letter
 
-from _workbooks import edit, find_row, header_cell
+from _workbooks import cell, edit, find_row, header_cell, headers
 from sass import WorkbookError, load_database
 
 ROOT = os.name == "posix" and os.geteuid() == 0
@@ -85,14 +86,13 @@ def test_a_copied_row_is_an_error_naming_both_rows(data_copy, file, sheet, match
 # -- 2. formulas ------------------------------------------------------------------------------
 def test_formula_without_a_cached_value_is_refused(data_copy):
     """openpyxl writes formulas with no cached value, as any script does."""
-    row = find_row(data_copy, "agents.xlsx", "agents", name="M50")
-    col = header_cell(data_copy, "agents.xlsx", "agents", "knee_flexion_ratio")
-    pct = header_cell(data_copy, "agents.xlsx", "agents", "percentile_pct")
-    edit(data_copy, "agents.xlsx", "agents", {f"{col}{row}": "=2", f"{pct}{row}": "=50"})
+    ratio = cell(data_copy, "agents.xlsx", "agents", "knee_flexion_ratio", name="M50")
+    pct = cell(data_copy, "agents.xlsx", "agents", "percentile_pct", name="M50")
+    edit(data_copy, "agents.xlsx", "agents", {ratio: "=2", pct: "=50"})
     found = problems(data_copy)
-    for cell, formula in ((f"{col}{row}", "=2"), (f"{pct}{row}", "=50")):
+    for at, formula in ((ratio, "=2"), (pct, "=50")):
         assert (
-            f"agents.xlsx!agents!{cell}: formula '{formula}' has no computed value; open and "
+            f"agents.xlsx!agents!{at}: formula '{formula}' has no computed value; open and "
             "save the workbook in Excel or LibreOffice, or type the value"
         ) in found
 
@@ -140,10 +140,10 @@ def test_true_and_dates_in_numeric_cells(data_copy):
 
 @pytest.mark.parametrize("text", ["٥٠", "5_0", "nan", "inf", "1e400"])
 def test_text_that_float_accepts_is_not_a_number(data_copy, text):
-    row = find_row(data_copy, "agents.xlsx", "agents", name="M95")
-    edit(data_copy, "agents.xlsx", "agents", {f"C{row}": text})
+    at = cell(data_copy, "agents.xlsx", "agents", "percentile_pct", name="M95")
+    edit(data_copy, "agents.xlsx", "agents", {at: text})
     assert any(
-        p.startswith(f"agents.xlsx!agents!C{row}: {text!r} is not a number")
+        p.startswith(f"agents.xlsx!agents!{at}: {text!r} is not a number")
         for p in problems(data_copy)
     )
 
@@ -191,18 +191,22 @@ def test_implausible_derived_stature_names_its_sd_cell(data_copy):
 # -- 6. agent names ---------------------------------------------------------------------------
 @pytest.mark.parametrize("name", ["F,50", "F:50", "F=50", "my agent"])
 def test_agent_name_must_be_typeable(data_copy, name):
-    row = find_row(data_copy, "agents.xlsx", "agents", name="dancer")
-    edit(data_copy, "agents.xlsx", "agents", {f"A{row}": name})
+    at = cell(data_copy, "agents.xlsx", "agents", "name", name="dancer")
+    edit(data_copy, "agents.xlsx", "agents", {at: name})
     assert any(
-        p.startswith(f"agents.xlsx!agents!A{row}: agent name {name!r} cannot be typed in --agent")
+        p.startswith(f"agents.xlsx!agents!{at}: agent name {name!r} cannot be typed in --agent")
         for p in problems(data_copy)
     )
 
 
 # -- 7. size ----------------------------------------------------------------------------------
-@pytest.mark.parametrize("cell", ["XFD1048576", "XFD20000", "Z3"])
-def test_a_stray_far_cell_is_ignored_quickly(data_copy, cell):
-    edit(data_copy, "strength.xlsx", "curves", {cell: "stray"})
+@pytest.mark.parametrize(("column", "row"), [("XFD", 1048576), ("XFD", 20000), (3, 3)])
+def test_a_stray_far_cell_is_ignored_quickly(data_copy, column, row):
+    """A stray cell in the last column of the sheet (XFD), or ``column`` columns right of the
+    last header."""
+    if isinstance(column, int):
+        column = get_column_letter(len(headers(data_copy, "strength.xlsx", "curves")) + column)
+    edit(data_copy, "strength.xlsx", "curves", {f"{column}{row}": "stray"})
     start = time.perf_counter()
     db = load_database(data_copy)
     assert time.perf_counter() - start < 2.0
@@ -253,16 +257,16 @@ def test_an_unreadable_workbook(data_copy):
 
 
 def test_notes_only_rows_give_one_problem_each(data_copy):
+    note = header_cell(data_copy, "strength.xlsx", "curves", "note")
     wb = load_workbook(data_copy / "strength.xlsx")
     ws = wb["curves"]
-    note = next(c.column_letter for c in ws[1] if c.value == "note")
     first = ws.max_row + 1
     for r in range(first, first + 300):
         ws[f"{note}{r}"] = "a stray note"
     wb.save(data_copy / "strength.xlsx")
     found = problems(data_copy)
     assert len(found) == 300
-    assert found[0] == (
+    assert found[0] == (  # a row is addressed at its first cell
         f"strength.xlsx!curves!A{first}: row {first} holds no data, only a note or source; "
         "expected dof, direction, sex, age_group, shape, c1, c1_sd, c2, c3, c4, c5, c6, source "
         "(or an empty row)"
