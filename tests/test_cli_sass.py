@@ -8,7 +8,7 @@ import pytest
 from click.testing import CliRunner
 from openpyxl import load_workbook
 
-from _workbooks import edit, find_row
+from _workbooks import cell, edit
 from cli.main import main
 
 
@@ -28,19 +28,24 @@ def test_validate_ok():
 
 
 def test_validate_reports_each_problem_and_exits_2(data_copy):
-    edit(data_copy, "strength.xlsx", "curves", {"F2": "x", "G3": -1})
+    c1 = cell(data_copy, "strength.xlsx", "curves", "c1_mgh", 2)
+    sd = cell(data_copy, "strength.xlsx", "curves", "c1_sd_mgh", 3)
+    edit(data_copy, "strength.xlsx", "curves", {c1: "x", sd: -1})
     r = run("sass", "validate", "--data", str(data_copy))
     assert r.exit_code == 2
     lines = r.output.strip().splitlines()
-    assert "strength.xlsx!curves!F2: 'x' is not a number; expected a number (mgh in mgh)" in lines
-    assert "strength.xlsx!curves!G3: -1 must not be negative" in lines
+    assert (
+        f"strength.xlsx!curves!{c1}: 'x' is not a number; expected a number (mgh in mgh)" in lines
+    )
+    assert f"strength.xlsx!curves!{sd}: -1 must not be negative" in lines
     assert "Traceback" not in r.output
 
 
 def test_validate_single_workbook_overrides_folder(data_copy):
-    edit(data_copy, "fatigue.xlsx", "endurance", {"B2": "long"})
+    at = cell(data_copy, "fatigue.xlsx", "endurance", "b0_s", 2)
+    edit(data_copy, "fatigue.xlsx", "endurance", {at: "long"})
     r = run("sass", "validate", str(data_copy / "fatigue.xlsx"))
-    assert r.exit_code == 2 and "fatigue.xlsx!endurance!B2: 'long' is not a number" in r.output
+    assert r.exit_code == 2 and f"fatigue.xlsx!endurance!{at}: 'long' is not a number" in r.output
 
 
 def test_query_json():
@@ -156,10 +161,11 @@ def test_template_refuses_overwrite_and_round_trip(tmp_path):
     assert again.exit_code == 2 and "--force" in again.output
     assert run("sass", "template", str(target), "--force").exit_code == 0
     # edit one cell: the M50 knee flexion c1, then validate and query the changed value
-    row = find_row(
+    c1 = cell(
         target,
         "strength.xlsx",
         "curves",
+        "c1_mgh",
         dof="knee",
         direction="flexion",
         sex="M",
@@ -182,9 +188,9 @@ def test_template_refuses_overwrite_and_round_trip(tmp_path):
     ]
     before = json.loads(run(*q).stdout)["tau_max_Nm"]
     wb = load_workbook(target / "strength.xlsx")
-    c1 = wb["curves"][f"F{row}"].value
+    value = wb["curves"][c1].value
     wb.close()
-    edit(target, "strength.xlsx", "curves", {f"F{row}": 2 * c1})
+    edit(target, "strength.xlsx", "curves", {c1: 2 * value})
     assert run("sass", "validate", "--data", str(target)).exit_code == 0
     after = json.loads(run(*q).stdout)["tau_max_Nm"]
     assert after == pytest.approx(2 * before, rel=1e-4)
@@ -213,10 +219,10 @@ def test_curve_figure_lines_and_labels(db):
     from sass import agent_from_spec
     from sass.plots import curve_figure
 
-    fig = curve_figure(agent_from_spec("M50", db=db), "knee", np.zeros(7))
+    fig = curve_figure(agent_from_spec("M50", db=db), "knee", np.zeros(len(db.dofs)))
     ax = fig.axes[0]
     labels = [line.get_label() for line in ax.get_lines()]
     assert labels == ["flexion, hip 0°", "flexion, hip 45°", "flexion, hip 90°", "extension"]
     assert "[deg]" in ax.get_xlabel() and "[N·m]" in ax.get_ylabel()
-    elbow = curve_figure(agent_from_spec("F50", db=db), "elbow", np.zeros(7))
+    elbow = curve_figure(agent_from_spec("F50", db=db), "elbow", np.zeros(len(db.dofs)))
     assert elbow.axes[0].get_lines()[0].get_label() == ("flexion, shoulder 0° (= 150°)")
