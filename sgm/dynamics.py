@@ -205,7 +205,16 @@ def holding_torques(
     sums over the subtree matrix).
     """
     q = _joint_array(body, q, "q")
-    frames = forward_kinematics(body, q)
+    return holding_torques_at(body, forward_kinematics(body, q), gravity, f_ext)
+
+
+def holding_torques_at(
+    body: Body,
+    frames: Frames,
+    gravity: ArrayLike = GRAVITY,
+    f_ext: Sequence[ExternalForce] | None = None,
+) -> np.ndarray:
+    """:func:`holding_torques` from link frames already computed (one FK pass serves many)."""
     gravity = np.asarray(gravity, dtype=float)
     weight = body.mass[..., None] * gravity[..., None, :]  # (..., n, 3)
     coms = _link_coms(body, frames)

@@ -79,6 +79,16 @@ def _matvec(a: np.ndarray, x: np.ndarray) -> np.ndarray:
     return a[..., 0] * x[..., 0, None] + a[..., 1] * x[..., 1, None] + a[..., 2] * x[..., 2, None]
 
 
+def _axis_skews(body: Body) -> tuple[np.ndarray, np.ndarray]:
+    """[a]x and [a]x² of every joint axis: constant per body, so computed once."""
+    cached = body.__dict__.get("_axis_skews")
+    if cached is None:
+        k = _skew(body.axis)
+        cached = (k, k @ k)
+        object.__setattr__(body, "_axis_skews", cached)  # a cache, not state: Body stays frozen
+    return cached
+
+
 def _skew(v: np.ndarray) -> np.ndarray:
     zero = np.zeros_like(v[..., 0])
     x, y, z = v[..., 0], v[..., 1], v[..., 2]
@@ -138,8 +148,7 @@ def forward_kinematics(body: Body, q: ArrayLike) -> Frames:
     q = _joint_array(body, q, "q")
     batch = np.broadcast_shapes(q.shape[:-1], body.batch_shape)
     # Rodrigues: exp(theta [a]x) = 1 + sin(theta) [a]x + (1 - cos(theta)) [a]x^2.
-    k = _skew(body.axis)
-    k2 = k @ k
+    k, k2 = _axis_skews(body)
     local = np.eye(3) + np.sin(q)[..., None, None] * k + (1.0 - np.cos(q))[..., None, None] * k2
     R = np.empty((*batch, body.n_dof, 3, 3))
     p = np.empty((*batch, body.n_dof, 3))

@@ -16,9 +16,9 @@ import numpy as np
 
 from sass.agent import percent_capable
 
-from .dynamics import GRAVITY, holding_torques, inverse_dynamics
+from .dynamics import GRAVITY, holding_torques_at, inverse_dynamics
 from .figure import Figure
-from .kinematics import balance, point_position
+from .kinematics import _world_point, balance, forward_kinematics, point_position
 
 UP = np.array([0.0, 0.0, 1.0])
 
@@ -123,12 +123,13 @@ def joint_strength(fig: Figure, q: np.ndarray, tau: np.ndarray, qdot=None) -> Jo
 
 
 def required_torques(
-    fig: Figure, q: np.ndarray, load_N=0.0, seat_force_N=0.0, qdot=None, qddot=None
+    fig: Figure, q: np.ndarray, load_N=0.0, seat_force_N=0.0, qdot=None, qddot=None, frames=None
 ) -> np.ndarray:
     """Actuator torques [N·m]: ``M q̈ + C q̇ + g(q) − Σ Jᵀ F`` for a weight ``load_N`` [N]
     shared by the end effectors and an upward seat force [N] at the seat point.
 
-    With ``qdot`` and ``qddot`` [rad/s, rad/s²] omitted (zero) this is the static torque.
+    With ``qdot`` and ``qddot`` [rad/s, rad/s²] omitted (zero) this is the static torque;
+    ``frames`` (``forward_kinematics(fig.body, q)``), if given, saves a kinematics pass.
     """
     body = fig.body
     q = np.asarray(q, dtype=float)
@@ -137,14 +138,17 @@ def required_torques(
     if fig.seat is not None:
         f_ext.append((fig.seat, np.asarray(seat_force_N, dtype=float)[..., None] * UP))
     if qdot is None and qddot is None:
-        return holding_torques(body, q, f_ext=f_ext)
+        frames = forward_kinematics(body, q) if frames is None else frames
+        return holding_torques_at(body, frames, f_ext=f_ext)
     zero = np.zeros(np.broadcast_shapes(q.shape, (*body.batch_shape, body.n_dof)))
     qdot = zero if qdot is None else qdot
     qddot = zero if qddot is None else qddot
     return inverse_dynamics(body, q, qdot, qddot, f_ext=f_ext)
 
 
-def seat_force(fig: Figure, q: np.ndarray, load_N=0.0, contact_m: float = 1e-3) -> np.ndarray:
+def seat_force(
+    fig: Figure, q: np.ndarray, load_N=0.0, contact_m: float = 1e-3, frames=None
+) -> np.ndarray:
     """The upward seat force [N] that best relieves the joints, between 0 and the weight of
     body and load.
 
@@ -153,13 +157,16 @@ def seat_force(fig: Figure, q: np.ndarray, load_N=0.0, contact_m: float = 1e-3) 
     seat force that minimises Σ(τᵢ/τmaxᵢ)² (a modelling choice: people share load to stay
     comfortable). Once the seat point has risen off the seat (lift-off) the force is 0.
     """
-    tau0 = required_torques(fig, q, load_N, 0.0)
-    a = tau0 - required_torques(fig, q, load_N, 1.0)  # τ(F) = τ0 − F·a
+    frames = forward_kinematics(fig.body, q) if frames is None else frames
+    tau0 = required_torques(fig, q, load_N, 0.0, frames=frames)
+    a = tau0 - required_torques(fig, q, load_N, 1.0, frames=frames)  # τ(F) = τ0 − F·a
     w = 1.0 / np.maximum(resisting(fig.tau_max(q), tau0), 1e-6) ** 2
     f = np.sum(w * tau0 * a, -1) / np.maximum(np.sum(w * a * a, -1), 1e-12)
     # the feet must still push down, not pull: at most body weight plus the load
     weight = -GRAVITY[2] * (fig.body.mass.sum(-1) + fig.body.base_mass) + np.asarray(load_N)
-    touching = fig.seat_gap(q) <= contact_m
+    link, offset = fig.body.points[fig.seat]
+    gap = _world_point(frames, link, offset)[..., 2] - fig.seat_height_m
+    touching = gap <= contact_m
     return np.where(touching, np.clip(f, 0.0, weight), 0.0)
 
 

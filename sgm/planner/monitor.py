@@ -14,7 +14,7 @@ import numpy as np
 from sass.agent import percent_capable
 
 from ..figure import Figure, JointStrengths
-from ..kinematics import _point_jacobian, forward_kinematics, point_position
+from ..kinematics import _link_coms, _point_jacobian, _world_point, forward_kinematics
 from ..posture import required_torques, resisting, seat_force
 
 __all__ = ["STRATEGIES", "Condition", "condition", "hand_point"]
@@ -48,6 +48,8 @@ class Condition:
         r = |τ|/τmax per joint, and the comfort, max r over the body (§4) [-].
     locked
         Stress-locked joints: r ≥ stress_lock · cl (A.2.2).
+    margin_m
+        Balance: how far the centre of mass lies inside the feet [m] (< 0: outside).
     """
 
     hand: np.ndarray
@@ -60,6 +62,7 @@ class Condition:
     ratio: np.ndarray
     comfort: np.ndarray
     locked: np.ndarray
+    margin_m: np.ndarray
 
     @property
     def limiting(self) -> np.ndarray:
@@ -73,10 +76,12 @@ class Condition:
         return percent_capable(self.tau, mean, sd)
 
 
-def hand_point(fig: Figure, q, effectors: tuple[str, ...]) -> tuple[np.ndarray, np.ndarray]:
+def hand_point(
+    fig: Figure, q, effectors: tuple[str, ...], frames=None
+) -> tuple[np.ndarray, np.ndarray]:
     """Mean position [m] (..., 3) and mean linear Jacobian [m/rad] (..., 3, n) of the points,
-    from one forward-kinematics pass."""
-    frames = forward_kinematics(fig.body, q)
+    from one forward-kinematics pass (``frames``, if already computed)."""
+    frames = forward_kinematics(fig.body, q) if frames is None else frames
     xs, jacs = [], []
     for e in effectors:
         link, offset = fig.body.points[e]
@@ -113,20 +118,30 @@ def condition(
     """
     q = np.asarray(q, dtype=float)
     load = np.asarray(load_N, dtype=float)
+    body = fig.body
+    frames = forward_kinematics(body, q)  # one kinematics pass serves everything below
     if seat_N is None:
-        batch = np.broadcast_shapes(q.shape[:-1], fig.body.batch_shape, load.shape)
+        batch = np.broadcast_shapes(q.shape[:-1], body.batch_shape, load.shape)
         seat_N = (
-            seat_force(fig, q, load, seat_contact_m) if fig.seat is not None else np.zeros(batch)
+            seat_force(fig, q, load, seat_contact_m, frames)
+            if fig.seat is not None
+            else np.zeros(batch)
         )
-    tau = required_torques(fig, q, load, seat_N)
+    tau = required_torques(fig, q, load, seat_N, frames=frames)
     strength = fig.strength(q)
     tau_max = resisting(strength.tau_max, tau)
     r = ratios(tau, tau_max)
     if with_jacobian:
-        hand, jac = hand_point(fig, q, effectors)
+        hand, jac = hand_point(fig, q, effectors, frames)
     else:
-        hand = np.mean([point_position(fig.body, q, e) for e in effectors], axis=0)
-        jac = np.zeros((*hand.shape, fig.body.n_dof))
+        hand = np.mean([_world_point(frames, *body.points[e]) for e in effectors], axis=0)
+        jac = np.zeros((*hand.shape, body.n_dof))
+    links = np.einsum("...n,...ni->...i", body.mass, _link_coms(body, frames))
+    com = (links + body.base_mass[..., None] * body.base_com) / (
+        body.mass.sum(-1) + body.base_mass
+    )[..., None]
+    lo, hi = fig.support_x[..., 0], fig.support_x[..., 1]
+    margin = np.minimum(com[..., 0] - lo, hi - com[..., 0])
     cl = np.asarray(comfort_level, dtype=float)
     return Condition(
         hand=hand,
@@ -139,4 +154,5 @@ def condition(
         ratio=r,
         comfort=r.max(axis=-1),
         locked=r >= stress_lock * cl[..., None],
+        margin_m=margin,
     )

@@ -314,7 +314,6 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
     max_steps = int(cap.max())
     varying = any(t.load.kind != "constant" for t in tasks)
     max_joint = np.radians(opt.max_joint_step_deg)
-    support = (fig.support_x[..., 0], fig.support_x[..., 1])
     slack = np.radians(opt.cone_slack_deg)
 
     for k in range(max_steps):
@@ -377,9 +376,7 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
         if opt.keep_balance:
             # the centre of mass stays over the feet (or the seat carries), or at least does
             # not move further out
-            margin = balance(body, qc, support).margin_m
-            now = balance(body, q, support).margin_m
-            steady = (margin >= 0) | (margin >= now) | (cc.seat_N > 0)
+            steady = (cc.margin_m >= 0) | (cc.margin_m >= cond.margin_m) | (cc.seat_N > 0)
             good &= steady
         if leaning.any():
             lean = monitor(qc[2:], load, seat_N=np.zeros(b), with_jacobian=False)
