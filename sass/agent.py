@@ -338,8 +338,8 @@ def make_agent(
     db: Database | None = None,
     sex: str = "M",
     percentile: float = 50.0,
-    stature_pct: float | None = None,
-    strength_pct: float | None = None,
+    stature_percentile: float | None = None,
+    strength_percentile: float | None = None,
     age: str = "18-25",
     hand: str = "right",
     fatigue: float = 0.0,
@@ -373,8 +373,8 @@ def make_agent(
         if not (math.isfinite(v) and v > 0):
             raise AgentSpecError(f"multiplier {key}={v:g}; expected a finite number > 0")
         mult[names.index(key)] = v
-    zs = z_score(stature_pct if stature_pct is not None else percentile)
-    zf = z_score(strength_pct if strength_pct is not None else percentile)
+    zs = z_score(stature_percentile if stature_percentile is not None else percentile)
+    zf = z_score(strength_percentile if strength_percentile is not None else percentile)
     h, m = body_size(db.body[sex], zs, zs)  # the same percentile of stature and of mass
     stature = float(h) if stature_m is None else stature_m
     mass = float(m) if mass_kg is None else mass_kg
@@ -401,8 +401,8 @@ def make_agent(
 SPEC_KEYS = {"age", "hand", "fatigue", "stature_pct", "strength_pct", "name", "stature", "mass"}
 _NUMERIC = {
     "fatigue": "fatigue",
-    "stature_pct": "stature_pct",
-    "strength_pct": "strength_pct",
+    "stature_pct": "stature_percentile",
+    "strength_pct": "strength_percentile",
     "stature": "stature_m",
     "mass": "mass_kg",
 }
@@ -444,8 +444,8 @@ def agent_from_spec(spec: str, *, db: Database | None = None) -> Agent:
             fatigue=row["fatigue"],
             name=spec,
             multipliers=dict(row["multipliers"]),
-            stature_pct=row.get("stature_percentile"),
-            strength_pct=row.get("strength_percentile"),
+            stature_percentile=row.get("stature_percentile"),
+            strength_percentile=row.get("strength_percentile"),
         )
     else:
         raise AgentSpecError(
