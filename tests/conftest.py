@@ -24,3 +24,12 @@ def data_copy(tmp_path) -> Path:
     for name in WORKBOOKS:
         shutil.copyfile(default_data_dir() / name, out / name)
     return out
+
+
+@pytest.fixture
+def tiny_data(tmp_path) -> Path:
+    """A writable folder of five tiny workbooks written by code (tests/_tiny_data.py): one DOF,
+    two muscle groups, one figure; for tests of the format, not of the shipped numbers."""
+    from _tiny_data import write_tiny_data
+
+    return write_tiny_data(tmp_path / "tiny")

@@ -27,11 +27,11 @@ def test_validate_ok():
     assert r.output.startswith("OK: 7 DOFs, 14 muscle groups, 58 curves")
 
 
-def test_validate_reports_each_problem_and_exits_2(data_copy):
-    c1 = cell(data_copy, "strength.xlsx", "curves", "c1_mgh", 2)
-    sd = cell(data_copy, "strength.xlsx", "curves", "c1_sd_mgh", 3)
-    edit(data_copy, "strength.xlsx", "curves", {c1: "x", sd: -1})
-    r = run("sass", "validate", "--data", str(data_copy))
+def test_validate_reports_each_problem_and_exits_2(tiny_data):
+    c1 = cell(tiny_data, "strength.xlsx", "curves", "c1_mgh", 2)
+    sd = cell(tiny_data, "strength.xlsx", "curves", "c1_sd_mgh", 3)
+    edit(tiny_data, "strength.xlsx", "curves", {c1: "x", sd: -1})
+    r = run("sass", "validate", "--data", str(tiny_data))
     assert r.exit_code == 2
     lines = r.output.strip().splitlines()
     assert (
@@ -41,10 +41,10 @@ def test_validate_reports_each_problem_and_exits_2(data_copy):
     assert "Traceback" not in r.output
 
 
-def test_validate_single_workbook_overrides_folder(data_copy):
-    at = cell(data_copy, "fatigue.xlsx", "endurance", "b0_s", 2)
-    edit(data_copy, "fatigue.xlsx", "endurance", {at: "long"})
-    r = run("sass", "validate", str(data_copy / "fatigue.xlsx"))
+def test_validate_single_workbook_overrides_folder(tiny_data):
+    at = cell(tiny_data, "fatigue.xlsx", "endurance", "b0_s", 2)
+    edit(tiny_data, "fatigue.xlsx", "endurance", {at: "long"})
+    r = run("sass", "validate", str(tiny_data / "fatigue.xlsx"))
     assert r.exit_code == 2 and f"fatigue.xlsx!endurance!{at}: 'long' is not a number" in r.output
 
 

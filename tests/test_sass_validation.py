@@ -1,5 +1,7 @@
 """Bad workbooks: every problem is reported with its file!sheet!cell, the value and what was
-expected, all at once. Fixtures write the broken workbooks from a copy of the shipped ones."""
+expected, all at once. Fixtures write the broken workbooks: from the tiny workbooks of
+``tests/_tiny_data.py`` where only the format matters, from a copy of the shipped ones where a
+test needs their rows. Cells are addressed by header and row match (``_workbooks.cell``)."""
 
 from __future__ import annotations
 
@@ -24,32 +26,38 @@ def test_shipped_data_is_valid(db):
     assert db.counts["muscle groups"] == 14 and db.counts["DOFs"] == 7
 
 
-def test_missing_sheet(data_copy):
-    wb = load_workbook(data_copy / "strength.xlsx")
+def test_tiny_data_is_valid(tiny_data):
+    tiny = load_database(tiny_data)
+    assert tiny.dofs == ("knee",) and tiny.counts["muscle groups"] == 2
+    assert tiny.counts["curves"] == 12 and list(tiny.figures) == ["leg"]
+
+
+def test_missing_sheet(tiny_data):
+    wb = load_workbook(tiny_data / "strength.xlsx")
     del wb["neighbours"]
-    wb.save(data_copy / "strength.xlsx")
+    wb.save(tiny_data / "strength.xlsx")
     assert any(
         p.startswith("strength.xlsx!neighbours: missing sheet 'neighbours'")
-        for p in problems(data_copy)
+        for p in problems(tiny_data)
     )
 
 
-def test_missing_column(data_copy):
+def test_missing_column(tiny_data):
     edit(
-        data_copy,
+        tiny_data,
         "strength.xlsx",
         "curves",
-        {cell(data_copy, "strength.xlsx", "curves", "c3_rad", 1): None},
+        {cell(tiny_data, "strength.xlsx", "curves", "c3_rad", 1): None},
     )
     # a missing column is addressed at the sheet's first cell
-    assert "strength.xlsx!curves!A1: missing column 'c3_<rad, deg>'" in problems(data_copy)
+    assert "strength.xlsx!curves!A1: missing column 'c3_<rad, deg>'" in problems(tiny_data)
 
 
-def test_non_numeric_and_empty_cells(data_copy):
-    c1 = cell(data_copy, "strength.xlsx", "curves", "c1_mgh", 2)
-    c2 = cell(data_copy, "strength.xlsx", "curves", "c2_per_rad", 3)
-    edit(data_copy, "strength.xlsx", "curves", {c1: "strong", c2: None})
-    found = problems(data_copy)
+def test_non_numeric_and_empty_cells(tiny_data):
+    c1 = cell(tiny_data, "strength.xlsx", "curves", "c1_mgh", 2)
+    c2 = cell(tiny_data, "strength.xlsx", "curves", "c2_per_rad", 3)
+    edit(tiny_data, "strength.xlsx", "curves", {c1: "strong", c2: None})
+    found = problems(tiny_data)
     assert any(
         p.startswith(
             f"strength.xlsx!curves!{c1}: 'strong' is not a number; expected a number (mgh"
@@ -140,13 +148,13 @@ def test_percentile_spec_outside_open_interval(db):
         agent_from_spec("female:100", db=db)
 
 
-def test_unit_that_does_not_match(data_copy):
-    head = cell(data_copy, "strength.xlsx", "curves", "c3_rad", 1)
-    edit(data_copy, "strength.xlsx", "curves", {head: "c3_Nm"})
+def test_unit_that_does_not_match(tiny_data):
+    head = cell(tiny_data, "strength.xlsx", "curves", "c3_rad", 1)
+    edit(tiny_data, "strength.xlsx", "curves", {head: "c3_Nm"})
     assert (
         f"strength.xlsx!curves!{head}: header 'c3_Nm': unit 'Nm' does not fit angle; expected "
         "c3_<unit> with unit one of rad, deg"
-    ) in problems(data_copy)
+    ) in problems(tiny_data)
 
 
 def test_degrees_header_is_converted(data_copy, db):
@@ -204,20 +212,20 @@ def test_dof_without_exactly_two_groups(data_copy, count):
     assert any("DOF 'knee' has" in p and "expected exactly two" in p for p in found)
 
 
-def test_every_problem_reported_at_once(data_copy):
+def test_every_problem_reported_at_once(tiny_data):
     """Cell problems and cross-reference problems come in one pass."""
     curves = {
-        cell(data_copy, "strength.xlsx", "curves", "c1_mgh", 2): "x",
-        cell(data_copy, "strength.xlsx", "curves", "c1_sd_mgh", 3): -1,
-        cell(data_copy, "strength.xlsx", "curves", "measured_lo_deg", 4): "nope",
-        cell(data_copy, "strength.xlsx", "curves", "dof", 5): "neck",
+        cell(tiny_data, "strength.xlsx", "curves", "c1_mgh", 2): "x",
+        cell(tiny_data, "strength.xlsx", "curves", "c1_sd_mgh", 3): -1,
+        cell(tiny_data, "strength.xlsx", "curves", "measured_lo_deg", 4): "nope",
+        cell(tiny_data, "strength.xlsx", "curves", "dof", 5): "neck",
     }
-    rate = cell(data_copy, "fatigue.xlsx", "three_compartment", "F_per_s", 2)
-    pct = cell(data_copy, "agents.xlsx", "agents", "percentile_pct", 3)
-    edit(data_copy, "strength.xlsx", "curves", curves)
-    edit(data_copy, "fatigue.xlsx", "three_compartment", {rate: "fast"})
-    edit(data_copy, "agents.xlsx", "agents", {pct: 0})
-    found = problems(data_copy)
+    rate = cell(tiny_data, "fatigue.xlsx", "three_compartment", "F_per_s", 2)
+    pct = cell(tiny_data, "agents.xlsx", "agents", "percentile_pct", 3)
+    edit(tiny_data, "strength.xlsx", "curves", curves)
+    edit(tiny_data, "fatigue.xlsx", "three_compartment", {rate: "fast"})
+    edit(tiny_data, "agents.xlsx", "agents", {pct: 0})
+    found = problems(tiny_data)
     assert {p.split(":")[0] for p in found} >= {
         *(f"strength.xlsx!curves!{at}" for at in curves),
         f"fatigue.xlsx!three_compartment!{rate}",
@@ -235,23 +243,23 @@ def test_one_sided_bound_message(data_copy):
     )
 
 
-def test_not_an_xlsx_file(data_copy):
-    (data_copy / "fatigue.xlsx").write_text("not a workbook")
+def test_not_an_xlsx_file(tiny_data):
+    (tiny_data / "fatigue.xlsx").write_text("not a workbook")
     assert any(
         p.startswith("fatigue.xlsx: cannot be read as an xlsx workbook")
-        for p in problems(data_copy)
+        for p in problems(tiny_data)
     )
 
 
-def test_loading_never_writes(data_copy):
-    digest = {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in data_copy.iterdir()}
-    mtimes = {p.name: p.stat().st_mtime_ns for p in data_copy.iterdir()}
-    db = load_database(data_copy)
+def test_loading_never_writes(tiny_data):
+    digest = {p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in tiny_data.iterdir()}
+    mtimes = {p.name: p.stat().st_mtime_ns for p in tiny_data.iterdir()}
+    db = load_database(tiny_data)
     agent_from_spec("M50", db=db).tau_max("knee", "flexion", [0.1] * len(db.dofs))
     assert {
-        p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in data_copy.iterdir()
+        p.name: hashlib.sha256(p.read_bytes()).hexdigest() for p in tiny_data.iterdir()
     } == digest
-    assert {p.name: p.stat().st_mtime_ns for p in data_copy.iterdir()} == mtimes
+    assert {p.name: p.stat().st_mtime_ns for p in tiny_data.iterdir()} == mtimes
 
 
 def test_cache_follows_modification(data_copy):
@@ -352,13 +360,13 @@ def test_sex_factor_on_a_curve_keeps_the_absolute_ratio(data_copy):
     assert float(f.mean / m.mean) == pytest.approx(round(35.4 / 69.5, 4), rel=1e-9)
 
 
-def test_a_broken_key_row_does_not_cascade(data_copy):
+def test_a_broken_key_row_does_not_cascade(tiny_data):
     """A bad cosmetic cell in a sources or dofs row is one problem, not one per reference."""
-    authors = cell(data_copy, "strength.xlsx", "sources", "authors", 2)
-    motion = cell(data_copy, "strength.xlsx", "dofs", "positive_motion", 2)
-    edit(data_copy, "strength.xlsx", "sources", {authors: None})
-    edit(data_copy, "strength.xlsx", "dofs", {motion: None})
-    assert problems(data_copy) == [
+    authors = cell(tiny_data, "strength.xlsx", "sources", "authors", 2)
+    motion = cell(tiny_data, "strength.xlsx", "dofs", "positive_motion", 2)
+    edit(tiny_data, "strength.xlsx", "sources", {authors: None})
+    edit(tiny_data, "strength.xlsx", "dofs", {motion: None})
+    assert problems(tiny_data) == [
         f"strength.xlsx!dofs!{motion}: empty cell; expected text",
         f"strength.xlsx!sources!{authors}: empty cell; expected text",
     ]
