@@ -40,7 +40,7 @@ def sass() -> None:
 def validate(workbooks: tuple[Path, ...], data_dir: Path | None) -> None:
     """Check WORKBOOKS (default: every workbook of --data) and print OK or each problem.
 
-    A named workbook replaces the file of the same name in the data folder; the four are
+    A named workbook replaces the file of the same name in the data folder; the five are
     always checked together, since they refer to each other.
     """
     db = load_database(data_dir, files=workbooks)
