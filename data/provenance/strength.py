@@ -21,7 +21,6 @@ from common import MC  # first: it puts the repository root on sys.path for sass
 from sass.strength import size_moments
 from sass.write import SheetData
 
-
 # ANSUR II means (data-sources.md §3.3a): mass [kg], stature [m]. The 50th-percentile agent of
 # each sex therefore reproduces a cited population torque when c1 is normalised by these.
 # ANSUR II mass [kg] and stature [m], mean and SD (data-sources.md §3.3a). c1 is normalised by
