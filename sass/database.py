@@ -267,6 +267,11 @@ class _Builder:
             name: {r["key"] for r in sheets["sources"].every_row if r.get("key")}
             for name, sheets in tables.items()
         }
+        strength = tables["strength.xlsx"]
+        self.defined_dofs = {r.get("dof") for r in strength["dofs"].every_row}
+        self.defined_groups = {
+            f"{r.get('dof')}_{r.get('direction')}" for r in strength["muscle_groups"].every_row
+        }
 
     def bad(self, table: Table, i: int, column: str, message: str) -> None:
         self.problems.append(table.problem(i, column, message))
@@ -288,14 +293,7 @@ class _Builder:
     def group_of(self, table, i, row) -> str | None:
         key = f"{row['dof']}_{row['direction']}"
         if row["dof"] not in self.dofs:
-            if row["dof"] in self.defined_dofs:  # its own row is broken and already reported
-                return None
-            self.bad(
-                table,
-                i,
-                "dof",
-                f"unknown DOF {row['dof']!r}; expected one of {', '.join(self.dofs)}",
-            )
+            self.unknown_dof(table, i, row["dof"])
             return None
         if key not in self.group_names:
             if key in self.defined_groups:
@@ -311,297 +309,29 @@ class _Builder:
             return None
         return key
 
-    def build(self, paths: dict[str, Path]) -> Database:
-        S = "strength.xlsx"
-        self.defined_dofs = {r.get("dof") for r in self.t[S]["dofs"].every_row}
-        self.defined_groups = {
-            f"{r.get('dof')}_{r.get('direction')}" for r in self.t[S]["muscle_groups"].every_row
-        }
-        dofs, motion = [], {}
-        for table, i, r in self.rows(S, "dofs"):
-            if r["dof"] in motion:
-                self.bad(table, i, "dof", f"DOF {r['dof']!r} is listed twice")
-                continue
-            dofs.append(r["dof"])
-            motion[r["dof"]] = r["positive_motion"]
-        self.dofs = tuple(dofs)
-        groups, by_dof = [], defaultdict(list)
-        for table, i, r in self.rows(S, "muscle_groups"):
-            if r["dof"] not in motion:
-                if r["dof"] in self.defined_dofs:
-                    continue
-                self.bad(
-                    table, i, "dof", f"unknown DOF {r['dof']!r}; expected one of {', '.join(dofs)}"
-                )
-                continue
-            g = MuscleGroup(
-                r["dof"],
-                r["direction"],
-                1 if r["torque_sign"] == "+" else -1,
-                r["fatigue_region"],
-                r["model"],
-                r["lateral"] == "yes",
-            )
-            by_dof[g.dof].append((g, table, i))
-            groups.append(g)
-        for dof in dofs:
-            gs = by_dof.get(dof, [])
-            if len(gs) != 2:
-                table = self.t[S]["muscle_groups"]
-                cell = table.cells[gs[-1][2]]["dof"] if gs else "A1"
-                self.problems.append(
-                    Problem(
-                        table.file,
-                        table.sheet,
-                        cell,
-                        f"DOF {dof!r} has {len(gs)} muscle groups; expected "
-                        "exactly two, one of each torque sign",
-                    )
-                )
-            elif gs[0][0].sign == gs[1][0].sign:
-                g, table, i = gs[1]
-                self.bad(
-                    table,
-                    i,
-                    "torque_sign",
-                    f"both muscle groups of {dof!r} have torque "
-                    f"sign {'+' if g.sign > 0 else '-'}; expected one + and one -",
-                )
-        self.groups = tuple(groups)
-        self.group_names = {g.name for g in groups}
+    def sheet_problem(self, table: Table, message: str, cell: str = "A1") -> None:
+        """A problem of the sheet as a whole (a row it lacks), at ``cell``."""
+        self.problems.append(Problem(table.file, table.sheet, cell, message))
 
-        curves = defaultdict(dict)
-        for table, i, r in self.rows(S, "curves"):
-            key = self.group_of(table, i, r)
-            if key is None:
-                continue
-            combo = (r["sex"], r["age_group"])
-            if r.get("model"):  # a named alternative set; muscle_groups!model selects it
-                key = (key, r["model"])
-            elif r.get("measured_lo") is not None and r.get("measured_hi") is not None:
-                if r["measured_lo"] >= r["measured_hi"]:
-                    self.bad(table, i, "measured_hi", "measured_hi must exceed measured_lo")
-            if combo in curves[key]:
-                self.bad(
-                    table,
-                    i,
-                    "sex",
-                    f"a second curve row for {key}, {combo[0]}, {combo[1]}; expected one",
-                )
-            curves[key][combo] = Curve(
-                r["shape"],
-                r["c1"],
-                r["c1_sd"],
-                r["c2"],
-                r["c3"],
-                r["c4"],
-                r["c5"],
-                r["c6"],
-                tuple(r.get(f"c{k}_sd") for k in range(2, 7)),
-                -math.inf if r.get("measured_lo") is None else r["measured_lo"],
-                math.inf if r.get("measured_hi") is None else r["measured_hi"],
-            )
-        grids = self.grids()
-        sex_f = {}
-        for table, i, r in self.rows(S, "sex_factors"):
-            key = self.group_of(table, i, r)
-            if key:
-                sex_f[key] = r["female_to_male"]
-        age_f = {}
-        for table, i, r in self.rows(S, "age_factors"):
-            key = self.group_of(table, i, r)
-            if key:
-                age_f[(key, r["sex"], r["age_group"])] = r["factor"]
-        A = "anthropometry.xlsx"
-        body = {}
-        for table, i, r in self.rows(A, "stature_mass"):
-            b = {k: v for k, v in r.items() if k.startswith(("stature", "mass", "r_stature"))}
-            if self.body_problem(table, i, b):
-                continue
-            body[r["sex"]] = b
+    def every_sex(self, table: Table, by_sex: Mapping[str, Any]) -> None:
+        """Report each sex that ``table`` has no (valid) row for."""
         for sex in SEXES:
-            if sex not in body:
-                t = self.t[A]["stature_mass"]
-                self.problems.append(Problem(t.file, t.sheet, "A1", f"no row for sex {sex!r}"))
-        self.size_mean = {sex: size_moments(b)[0] for sex, b in body.items()}
-        resolved = {}
-        mg = self.t[S]["muscle_groups"]
-        for g in self.groups:
-            for sex, age in COMBOS:
-                own = curves.get(g.name, {})
-                if (g.name, g.model) in curves:  # an alternative curve set over the default
-                    own = {**own, **curves[(g.name, g.model)]}
-                alt = (g.name, g.model) in curves
-                res = self.resolve(g, sex, age, own, grids, sex_f, age_f, alt)
-                if isinstance(res, str):
-                    row = self.group_row(g)
-                    self.bad(mg, row, "model", res)
-                    break
-                resolved[(g.name, sex, age)] = res
-        neighbours = defaultdict(list)
-        pts = defaultdict(list)
-        for table, i, r in self.rows(S, "neighbours"):
-            key = self.group_of(table, i, r)
-            if key is None:
-                continue
-            if r["neighbour"] not in self.dofs or r["neighbour"] == r["dof"]:
-                self.bad(
-                    table,
-                    i,
-                    "neighbour",
-                    f"unknown neighbour DOF {r['neighbour']!r}; "
-                    f"expected another DOF of {', '.join(self.dofs)}",
-                )
-                continue
-            pts[(key, r["neighbour"])].append((r["neighbour_angle"], r["factor"], table, i))
-        for (key, nb), rows in pts.items():
-            angles = [a for a, *_ in rows]
-            if self.axis_problem(rows, angles, "neighbour_angle"):
-                continue
-            neighbours[key].append(Factor(nb, _ro(angles), _ro([f for _, f, *_ in rows])))
-        for g in self.groups:
-            grid_nb = {
-                getattr(res.model, "neighbour", None)
-                for (name, _, _), res in resolved.items()
-                if name == g.name
-            } - {None}
-            for f in neighbours.get(g.name, ()):
-                if f.neighbour in grid_nb:
-                    row = self.group_row(g)
-                    self.bad(
-                        mg,
-                        row,
-                        "model",
-                        f"{g.name}: grid {g.model!r} and the neighbours "
-                        f"sheet both give the {f.neighbour} angle effect; this counts the "
-                        f"{f.neighbour} dependence twice; expected one of them",
-                    )
-        hand = {}
-        for table, i, r in self.rows(S, "handedness"):
-            key = self.group_of(table, i, r)
-            if key:
-                hand[(key, r["handedness"])] = (r["right"], r["left"])
-        passive = defaultdict(list)
-        for table, i, r in self.rows(S, "passive"):
-            if r["dof"] not in self.dofs and r["dof"] not in self.defined_dofs:
-                self.bad(table, i, "dof", f"unknown DOF {r['dof']!r}")
-                continue
-            need = ("a0",) if r["term"] == "exp" else ("value",)
-            for c in need:
-                if r[c] is None:
-                    self.bad(table, i, c, f"empty cell; a {r['term']} term needs {c}")
-            passive[r["dof"]].append(r)
-        paper = tuple(r for _, _, r in self.rows(S, "paper1990"))
+            if sex not in by_sex:
+                self.sheet_problem(table, f"no row for sex {sex!r}")
 
-        A = "anthropometry.xlsx"
-        lengths = {
-            (r["measure"], r["sex"]): r["fraction"] for _, _, r in self.rows(A, "segment_lengths")
-        }
-        inertia = {(r["segment"], r["sex"]): r for _, _, r in self.rows(A, "segment_inertia")}
-        rom = {}
-        for table, i, r in self.rows(A, "rom"):
-            if r["dof"] not in self.dofs and r["dof"] not in self.defined_dofs:
-                self.bad(
-                    table,
-                    i,
-                    "dof",
-                    f"unknown DOF {r['dof']!r}; expected one of {', '.join(self.dofs)}",
-                )
-            elif r["lower"] >= r["upper"]:
-                self.bad(
-                    table,
-                    i,
-                    "upper",
-                    f"upper {math.degrees(r['upper']):g} deg must "
-                    f"exceed lower {math.degrees(r['lower']):g} deg",
-                )
-            else:
-                rom[r["dof"]] = (r["lower"], r["upper"])
-        for dof in self.dofs:
-            if dof not in rom:
-                t = self.t[A]["rom"]
-                self.problems.append(
-                    Problem(t.file, t.sheet, "A1", f"no range of motion for DOF {dof!r}")
-                )
+    def unknown_dof(self, table: Table, i: int, dof: str, hint: bool = True) -> bool:
+        """Report ``dof`` if no dofs row names it; True if reported.
 
-        F = "fatigue.xlsx"
-        fatigue = {
-            (r["region"], r["sex"]): (r["F"], r["R"], r["r"] if r["r"] else 15.0)
-            for _, _, r in self.rows(F, "three_compartment")
-        }
-        for g in self.groups:
-            for sex in SEXES:
-                if (g.fatigue_region, sex) not in fatigue and (
-                    g.fatigue_region,
-                    "any",
-                ) not in fatigue:
-                    row = self.group_row(g)
-                    self.bad(
-                        mg,
-                        row,
-                        "fatigue_region",
-                        f"fatigue region {g.fatigue_region!r} "
-                        f"has no row for sex {sex} or 'any' in fatigue.xlsx!"
-                        "three_compartment",
-                    )
-                    break
-        endurance = {
-            r["region"]: (r["b0"], r["b1"], r["r2"]) for _, _, r in self.rows(F, "endurance")
-        }
-        agents = self.agents()
-        ref = {r["sex"]: r["stature"] for _, _, r in self.rows(A, "reference_subjects")}
-        for sex in SEXES:
-            if sex not in ref:
-                t = self.t[A]["reference_subjects"]
-                self.problems.append(Problem(t.file, t.sheet, "A1", f"no row for sex {sex!r}"))
-        for sheet in ("figures", "landmarks", "links", "masses", "points"):
-            for _ in self.rows("figures.xlsx", sheet):  # source keys
-                pass
-        measures, segments = defaultdict(set), defaultdict(set)
-        for m, sex in lengths:
-            measures[m].add(sex)
-        for seg, sex in inertia:
-            segments[seg].add(sex)
-        figures = parse_figures(
-            self.t["figures.xlsx"],
-            self.problems,
-            (*self.dofs, *(self.defined_dofs - {None})),
-            measures,
-            segments,
-            self.bad,
-        )
-        counts = {
-            "DOFs": len(self.dofs),
-            "muscle groups": len(self.groups),
-            "curves": len(self.t[S]["curves"].rows),  # alternative sets included
-            "grid points": len(self.t[S]["grids"].rows),
-            "neighbour factors": len(self.t[S]["neighbours"].rows),
-            "agents": len(agents),
-            "figures": len(figures),
-            "sources": sum(len(v) for v in self.sources.values()),
-        }
-        return Database(
-            folder=next(iter(paths.values())).parent,
-            files=dict(paths),
-            dofs=self.dofs,
-            positive_motion=motion,
-            groups=self.groups,
-            resolved=resolved,
-            neighbours={k: tuple(v) for k, v in neighbours.items()},
-            handedness=hand,
-            passive={k: tuple(v) for k, v in passive.items()},
-            paper1990=paper,
-            body=body,
-            segment_lengths=lengths,
-            segment_inertia=inertia,
-            rom=rom,
-            fatigue=fatigue,
-            endurance=endurance,
-            agents=agents,
-            reference_stature=ref,
-            figures=figures,
-            counts=counts,
-        )
+        A DOF whose own row is broken (and reported) is not reported again."""
+        if dof in self.dofs or dof in self.defined_dofs:
+            return False
+        expected = f"; expected one of {', '.join(self.dofs)}" if hint else ""
+        self.bad(table, i, "dof", f"unknown DOF {dof!r}{expected}")
+        return True
+
+    def group_problem(self, g: MuscleGroup, column: str, message: str) -> None:
+        """A problem at the muscle_groups row that defines ``g``."""
+        self.bad(self.t["strength.xlsx"]["muscle_groups"], self.group_row(g), column, message)
 
     def body_problem(self, table: Table, i: int, b: dict[str, float]) -> bool:
         """Report a stature or mass model whose extreme agents are implausible; True if so.
@@ -664,7 +394,139 @@ class _Builder:
                 return True
         return False
 
-    def grids(self) -> dict[str, dict[tuple[str, str], Grid]]:
+    def build(self, paths: dict[str, Path]) -> Database:
+        """Check every sheet, in the order its problems are reported, and assemble them."""
+        motion = self._dofs()
+        self._groups()
+        curves = self._curves()
+        grids = self._grids()
+        sex_f, age_f = self._factors()
+        body = self._body()
+        resolved = self._resolved(curves, grids, sex_f, age_f)
+        neighbours = self._neighbours()
+        self._counted_twice(resolved, neighbours)
+        hand = self._handedness()
+        passive = self._passive()
+        paper = tuple(r for _, _, r in self.rows("strength.xlsx", "paper1990"))
+        lengths, inertia = self._segments()
+        rom = self._rom()
+        fatigue, endurance = self._fatigue()
+        agents = self._agents()
+        ref = self._reference_subjects()
+        figures = self._figures(lengths, inertia)
+        return Database(
+            folder=next(iter(paths.values())).parent,
+            files=dict(paths),
+            dofs=self.dofs,
+            positive_motion=motion,
+            groups=self.groups,
+            resolved=resolved,
+            neighbours=neighbours,
+            handedness=hand,
+            passive=passive,
+            paper1990=paper,
+            body=body,
+            segment_lengths=lengths,
+            segment_inertia=inertia,
+            rom=rom,
+            fatigue=fatigue,
+            endurance=endurance,
+            agents=agents,
+            reference_stature=ref,
+            figures=figures,
+            counts=self._counts(agents, figures),
+        )
+
+    # -- one method per sheet, in the order build calls them --------------------------------
+
+    def _dofs(self) -> dict[str, str]:
+        """strength.xlsx!dofs: each DOF once; returns its positive motion by DOF."""
+        motion = {}
+        for table, i, r in self.rows("strength.xlsx", "dofs"):
+            if r["dof"] in motion:
+                self.bad(table, i, "dof", f"DOF {r['dof']!r} is listed twice")
+                continue
+            motion[r["dof"]] = r["positive_motion"]
+        self.dofs = tuple(motion)
+        return motion
+
+    def _groups(self) -> None:
+        """strength.xlsx!muscle_groups: exactly two groups per DOF, one of each torque sign."""
+        groups, by_dof = [], defaultdict(list)
+        for table, i, r in self.rows("strength.xlsx", "muscle_groups"):
+            if r["dof"] not in self.dofs:
+                self.unknown_dof(table, i, r["dof"])
+                continue
+            g = MuscleGroup(
+                r["dof"],
+                r["direction"],
+                1 if r["torque_sign"] == "+" else -1,
+                r["fatigue_region"],
+                r["model"],
+                r["lateral"] == "yes",
+            )
+            by_dof[g.dof].append((g, table, i))
+            groups.append(g)
+        for dof in self.dofs:
+            gs = by_dof.get(dof, [])
+            if len(gs) != 2:
+                table = self.t["strength.xlsx"]["muscle_groups"]
+                self.sheet_problem(
+                    table,
+                    f"DOF {dof!r} has {len(gs)} muscle groups; expected "
+                    "exactly two, one of each torque sign",
+                    table.cells[gs[-1][2]]["dof"] if gs else "A1",
+                )
+            elif gs[0][0].sign == gs[1][0].sign:
+                g, table, i = gs[1]
+                self.bad(
+                    table,
+                    i,
+                    "torque_sign",
+                    f"both muscle groups of {dof!r} have torque "
+                    f"sign {'+' if g.sign > 0 else '-'}; expected one + and one -",
+                )
+        self.groups = tuple(groups)
+        self.group_names = {g.name for g in groups}
+
+    def _curves(self) -> dict[Any, dict[tuple[str, str], Curve]]:
+        """strength.xlsx!curves: one row per group (or alternative set), sex and age group.
+
+        Keyed by group name, or by (group name, model) for a named alternative set."""
+        curves = defaultdict(dict)
+        for table, i, r in self.rows("strength.xlsx", "curves"):
+            key = self.group_of(table, i, r)
+            if key is None:
+                continue
+            combo = (r["sex"], r["age_group"])
+            if r.get("model"):  # a named alternative set; muscle_groups!model selects it
+                key = (key, r["model"])
+            elif r.get("measured_lo") is not None and r.get("measured_hi") is not None:
+                if r["measured_lo"] >= r["measured_hi"]:
+                    self.bad(table, i, "measured_hi", "measured_hi must exceed measured_lo")
+            if combo in curves[key]:
+                self.bad(
+                    table,
+                    i,
+                    "sex",
+                    f"a second curve row for {key}, {combo[0]}, {combo[1]}; expected one",
+                )
+            curves[key][combo] = Curve(
+                r["shape"],
+                r["c1"],
+                r["c1_sd"],
+                r["c2"],
+                r["c3"],
+                r["c4"],
+                r["c5"],
+                r["c6"],
+                tuple(r.get(f"c{k}_sd") for k in range(2, 7)),
+                -math.inf if r.get("measured_lo") is None else r["measured_lo"],
+                math.inf if r.get("measured_hi") is None else r["measured_hi"],
+            )
+        return curves
+
+    def _grids(self) -> dict[str, dict[tuple[str, str], Grid]]:
         S = "strength.xlsx"
         blocks = defaultdict(list)
         for table, i, r in self.rows(S, "grids"):
@@ -736,6 +598,48 @@ class _Builder:
                 )
         return out
 
+    def _factors(self) -> tuple[dict[str, float], dict[tuple[str, str, str], float]]:
+        """strength.xlsx!sex_factors and !age_factors: the ratios that derive missing data."""
+        sex_f = {}
+        for table, i, r in self.rows("strength.xlsx", "sex_factors"):
+            key = self.group_of(table, i, r)
+            if key:
+                sex_f[key] = r["female_to_male"]
+        age_f = {}
+        for table, i, r in self.rows("strength.xlsx", "age_factors"):
+            key = self.group_of(table, i, r)
+            if key:
+                age_f[(key, r["sex"], r["age_group"])] = r["factor"]
+        return sex_f, age_f
+
+    def _body(self) -> dict[str, dict[str, float]]:
+        """anthropometry.xlsx!stature_mass: a plausible stature and mass model for each sex."""
+        body = {}
+        for table, i, r in self.rows("anthropometry.xlsx", "stature_mass"):
+            b = {k: v for k, v in r.items() if k.startswith(("stature", "mass", "r_stature"))}
+            if self.body_problem(table, i, b):
+                continue
+            body[r["sex"]] = b
+        self.every_sex(self.t["anthropometry.xlsx"]["stature_mass"], body)
+        self.size_mean = {sex: size_moments(b)[0] for sex, b in body.items()}
+        return body
+
+    def _resolved(self, curves, grids, sex_f, age_f) -> dict[tuple[str, str, str], Resolved]:
+        """muscle_groups!model against curves and grids: a table for every group and agent."""
+        resolved = {}
+        for g in self.groups:
+            for sex, age in COMBOS:
+                own = curves.get(g.name, {})
+                if (g.name, g.model) in curves:  # an alternative curve set over the default
+                    own = {**own, **curves[(g.name, g.model)]}
+                alt = (g.name, g.model) in curves
+                res = self.resolve(g, sex, age, own, grids, sex_f, age_f, alt)
+                if isinstance(res, str):
+                    self.group_problem(g, "model", res)
+                    break
+                resolved[(g.name, sex, age)] = res
+        return resolved
+
     def resolve(self, g, sex, age, curves, grids, sex_f, age_f, alt=False) -> Resolved | str:
         """Find the table serving (g, sex, age), or a message saying why none does.
 
@@ -788,7 +692,130 @@ class _Builder:
             return factor
         return Resolved(model, factor, velocity if isinstance(velocity, Curve) else None)
 
-    def agents(self) -> dict[str, dict[str, Any]]:
+    def _neighbours(self) -> dict[str, tuple[Factor, ...]]:
+        """strength.xlsx!neighbours: a sorted factor axis per group and neighbouring DOF."""
+        pts = defaultdict(list)
+        for table, i, r in self.rows("strength.xlsx", "neighbours"):
+            key = self.group_of(table, i, r)
+            if key is None:
+                continue
+            if r["neighbour"] not in self.dofs or r["neighbour"] == r["dof"]:
+                self.bad(
+                    table,
+                    i,
+                    "neighbour",
+                    f"unknown neighbour DOF {r['neighbour']!r}; "
+                    f"expected another DOF of {', '.join(self.dofs)}",
+                )
+                continue
+            pts[(key, r["neighbour"])].append((r["neighbour_angle"], r["factor"], table, i))
+        neighbours = defaultdict(list)
+        for (key, nb), rows in pts.items():
+            angles = [a for a, *_ in rows]
+            if self.axis_problem(rows, angles, "neighbour_angle"):
+                continue
+            neighbours[key].append(Factor(nb, _ro(angles), _ro([f for _, f, *_ in rows])))
+        return {k: tuple(v) for k, v in neighbours.items()}
+
+    def _counted_twice(self, resolved, neighbours) -> None:
+        """A neighbour effect given by both a group's grid and the neighbours sheet."""
+        for g in self.groups:
+            grid_nb = {
+                getattr(res.model, "neighbour", None)
+                for (name, _, _), res in resolved.items()
+                if name == g.name
+            } - {None}
+            for f in neighbours.get(g.name, ()):
+                if f.neighbour in grid_nb:
+                    self.group_problem(
+                        g,
+                        "model",
+                        f"{g.name}: grid {g.model!r} and the neighbours "
+                        f"sheet both give the {f.neighbour} angle effect; this counts the "
+                        f"{f.neighbour} dependence twice; expected one of them",
+                    )
+
+    def _handedness(self) -> dict[tuple[str, str], tuple[float, float]]:
+        """strength.xlsx!handedness: (group, hand) -> (right, left) factors."""
+        hand = {}
+        for table, i, r in self.rows("strength.xlsx", "handedness"):
+            key = self.group_of(table, i, r)
+            if key:
+                hand[(key, r["handedness"])] = (r["right"], r["left"])
+        return hand
+
+    def _passive(self) -> dict[str, tuple[dict[str, Any], ...]]:
+        """strength.xlsx!passive: the terms of each DOF, each with the cells its kind needs."""
+        passive = defaultdict(list)
+        for table, i, r in self.rows("strength.xlsx", "passive"):
+            if self.unknown_dof(table, i, r["dof"], hint=False):
+                continue
+            need = ("a0",) if r["term"] == "exp" else ("value",)
+            for c in need:
+                if r[c] is None:
+                    self.bad(table, i, c, f"empty cell; a {r['term']} term needs {c}")
+            passive[r["dof"]].append(r)
+        return {k: tuple(v) for k, v in passive.items()}
+
+    def _segments(self) -> tuple[dict, dict]:
+        """anthropometry.xlsx!segment_lengths and !segment_inertia, by (name, sex)."""
+        A = "anthropometry.xlsx"
+        lengths = {
+            (r["measure"], r["sex"]): r["fraction"] for _, _, r in self.rows(A, "segment_lengths")
+        }
+        inertia = {(r["segment"], r["sex"]): r for _, _, r in self.rows(A, "segment_inertia")}
+        return lengths, inertia
+
+    def _rom(self) -> dict[str, tuple[float, float]]:
+        """anthropometry.xlsx!rom: a non-empty range of motion for every DOF."""
+        rom = {}
+        for table, i, r in self.rows("anthropometry.xlsx", "rom"):
+            if self.unknown_dof(table, i, r["dof"]):
+                pass
+            elif r["lower"] >= r["upper"]:
+                self.bad(
+                    table,
+                    i,
+                    "upper",
+                    f"upper {math.degrees(r['upper']):g} deg must "
+                    f"exceed lower {math.degrees(r['lower']):g} deg",
+                )
+            else:
+                rom[r["dof"]] = (r["lower"], r["upper"])
+        table = self.t["anthropometry.xlsx"]["rom"]
+        for dof in self.dofs:
+            if dof not in rom:
+                self.sheet_problem(table, f"no range of motion for DOF {dof!r}")
+        return rom
+
+    def _fatigue(self) -> tuple[dict, dict]:
+        """fatigue.xlsx!three_compartment (a row for every group's region and sex) and
+        !endurance."""
+        F = "fatigue.xlsx"
+        fatigue = {
+            (r["region"], r["sex"]): (r["F"], r["R"], r["r"] if r["r"] else 15.0)
+            for _, _, r in self.rows(F, "three_compartment")
+        }
+        for g in self.groups:
+            for sex in SEXES:
+                if (g.fatigue_region, sex) not in fatigue and (
+                    g.fatigue_region,
+                    "any",
+                ) not in fatigue:
+                    self.group_problem(
+                        g,
+                        "fatigue_region",
+                        f"fatigue region {g.fatigue_region!r} "
+                        f"has no row for sex {sex} or 'any' in fatigue.xlsx!"
+                        "three_compartment",
+                    )
+                    break
+        endurance = {
+            r["region"]: (r["b0"], r["b1"], r["r2"]) for _, _, r in self.rows(F, "endurance")
+        }
+        return fatigue, endurance
+
+    def _agents(self) -> dict[str, dict[str, Any]]:
         G = "agents.xlsx"
         table = self.t[G]["agents"]
         mult_cols = {}
@@ -837,6 +864,47 @@ class _Builder:
                 "multipliers": mult,
             }
         return out
+
+    def _reference_subjects(self) -> dict[str, float]:
+        """anthropometry.xlsx!reference_subjects: the reference stature of each sex."""
+        ref = {
+            r["sex"]: r["stature"]
+            for _, _, r in self.rows("anthropometry.xlsx", "reference_subjects")
+        }
+        self.every_sex(self.t["anthropometry.xlsx"]["reference_subjects"], ref)
+        return ref
+
+    def _figures(self, lengths, inertia) -> dict[str, Any]:
+        """figures.xlsx: its source keys, then the figures against DOFs, lengths and inertia."""
+        for sheet in ("figures", "landmarks", "links", "masses", "points"):
+            for _ in self.rows("figures.xlsx", sheet):  # source keys
+                pass
+        measures, segments = defaultdict(set), defaultdict(set)
+        for m, sex in lengths:
+            measures[m].add(sex)
+        for seg, sex in inertia:
+            segments[seg].add(sex)
+        return parse_figures(
+            self.t["figures.xlsx"],
+            self.problems,
+            (*self.dofs, *(self.defined_dofs - {None})),
+            measures,
+            segments,
+            self.bad,
+        )
+
+    def _counts(self, agents, figures) -> dict[str, int]:
+        S = self.t["strength.xlsx"]
+        return {
+            "DOFs": len(self.dofs),
+            "muscle groups": len(self.groups),
+            "curves": len(S["curves"].rows),  # alternative sets included
+            "grid points": len(S["grids"].rows),
+            "neighbour factors": len(S["neighbours"].rows),
+            "agents": len(agents),
+            "figures": len(figures),
+            "sources": sum(len(v) for v in self.sources.values()),
+        }
 
 
 def _frozen(x):
