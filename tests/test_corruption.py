@@ -145,6 +145,14 @@ def check_every_command(folder: Path) -> None:
             )  # fmt: skip
             assert code == 0, out
             assert "nan" not in Path(f"{tmp}/f.urdf").read_text().lower()
+    if "sagittal" in db.figures:  # the planner too: reached or not, every number finite
+        with tempfile.TemporaryDirectory() as tmp:
+            code, out = run(
+                ["plan", "lift-top-shelf", "--agent", agents[1], "--json", "--out", tmp, *data]
+            )
+            assert code in (0, 3), out
+            summary = json.loads(out[out.index("{") :])
+            assert all(math.isfinite(x) for x in numbers(summary)), out
 
 
 @st.composite
