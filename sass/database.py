@@ -256,7 +256,12 @@ def build_database(paths: dict[str, Path]) -> Database:
 
 
 class _Builder:
-    """Turns validated tables into a :class:`Database`, adding cross-reference problems."""
+    """Turns validated tables into a :class:`Database`, adding cross-reference problems.
+
+    :meth:`build` calls one method per sheet (or per check across sheets), in the order
+    their problems are reported; each reads its sheet through :meth:`rows`, which checks the
+    rows' source keys. Names a later sheet refers to (``self.dofs``, ``self.groups``) are
+    set by the method of the sheet that defines them."""
 
     def __init__(self, tables: dict[str, dict[str, Table]], problems: list[Problem]):
         self.t = tables
@@ -559,44 +564,46 @@ class _Builder:
             )
         out = defaultdict(dict)
         for (name, _key, sex, age), rows in blocks.items():
-            nbs = {nb for nb, *_ in rows}
-            if len(nbs) > 1:
-                table, i = rows[-1][-2], rows[-1][-1]
+            grid = self.grid(name, rows)
+            if grid is not None:
+                out[name][(sex, age)] = grid
+        return out
+
+    def grid(self, name: str, rows) -> Grid | None:
+        """One grid table's rows for one (group, sex, age group): one neighbour, and a full
+        rectangle of sorted angles; None if they are not (the problem is reported)."""
+        nbs = {nb for nb, *_ in rows}
+        if len(nbs) > 1:
+            table, i = rows[-1][-2], rows[-1][-1]
+            self.bad(
+                table,
+                i,
+                "neighbour",
+                f"grid {name!r} mixes neighbours {sorted(map(str, nbs))}; expected one",
+            )
+            return None
+        nb_axis = sorted({a for _, a, *_ in rows})
+        own, tau, sd = None, [], []
+        for a in nb_axis:
+            block = [r for r in rows if r[1] == a]
+            angles = [r[2] for r in block]
+            if self.axis_problem([(r[-2], r[-1]) for r in block], angles, "angle"):
+                return None
+            if own is None:
+                own = angles
+            elif angles != own:
+                table, i = block[-1][-2], block[-1][-1]
                 self.bad(
                     table,
                     i,
-                    "neighbour",
-                    f"grid {name!r} mixes neighbours {sorted(map(str, nbs))}; expected one",
+                    "angle",
+                    f"grid {name!r} is not a full rectangle: its "
+                    "own-angle axis differs between neighbour angles",
                 )
-                continue
-            nb_axis = sorted({a for _, a, *_ in rows})
-            own, tau, sd, bad = None, [], [], False
-            for a in nb_axis:
-                block = [r for r in rows if r[1] == a]
-                angles = [r[2] for r in block]
-                if self.axis_problem([(r[-2], r[-1]) for r in block], angles, "angle"):
-                    bad = True
-                    break
-                if own is None:
-                    own = angles
-                elif angles != own:
-                    table, i = block[-1][-2], block[-1][-1]
-                    self.bad(
-                        table,
-                        i,
-                        "angle",
-                        f"grid {name!r} is not a full rectangle: its "
-                        "own-angle axis differs between neighbour angles",
-                    )
-                    bad = True
-                    break
-                tau.append([r[3] for r in block])
-                sd.append([r[4] for r in block])
-            if not bad:
-                out[name][(sex, age)] = Grid(
-                    name, next(iter(nbs)), _ro(own), _ro(nb_axis), _ro(tau), _ro(sd)
-                )
-        return out
+                return None
+            tau.append([r[3] for r in block])
+            sd.append([r[4] for r in block])
+        return Grid(name, next(iter(nbs)), _ro(own), _ro(nb_axis), _ro(tau), _ro(sd))
 
     def _factors(self) -> tuple[dict[str, float], dict[tuple[str, str, str], float]]:
         """strength.xlsx!sex_factors and !age_factors: the ratios that derive missing data."""
@@ -771,8 +778,8 @@ class _Builder:
         rom = {}
         for table, i, r in self.rows("anthropometry.xlsx", "rom"):
             if self.unknown_dof(table, i, r["dof"]):
-                pass
-            elif r["lower"] >= r["upper"]:
+                continue
+            if r["lower"] >= r["upper"]:
                 self.bad(
                     table,
                     i,
@@ -780,8 +787,8 @@ class _Builder:
                     f"upper {math.degrees(r['upper']):g} deg must "
                     f"exceed lower {math.degrees(r['lower']):g} deg",
                 )
-            else:
-                rom[r["dof"]] = (r["lower"], r["upper"])
+                continue
+            rom[r["dof"]] = (r["lower"], r["upper"])
         table = self.t["anthropometry.xlsx"]["rom"]
         for dof in self.dofs:
             if dof not in rom:
@@ -798,10 +805,7 @@ class _Builder:
         }
         for g in self.groups:
             for sex in SEXES:
-                if (g.fatigue_region, sex) not in fatigue and (
-                    g.fatigue_region,
-                    "any",
-                ) not in fatigue:
+                if not any((g.fatigue_region, s) in fatigue for s in (sex, "any")):
                     self.group_problem(
                         g,
                         "fatigue_region",
@@ -894,6 +898,7 @@ class _Builder:
         )
 
     def _counts(self, agents, figures) -> dict[str, int]:
+        """What ``sgm sass validate`` reports it checked."""
         S = self.t["strength.xlsx"]
         return {
             "DOFs": len(self.dofs),
