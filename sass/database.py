@@ -174,7 +174,7 @@ class Database:
 
 # -- loading --------------------------------------------------------------------------------
 def workbook_paths(folder: str | Path | None = None, overrides=()) -> dict[str, Path]:
-    """The four workbook paths of a data folder, with single files overriding by name."""
+    """The five workbook paths of a data folder, with single files overriding by name."""
     folder = Path(folder) if folder is not None else default_data_dir()
     paths = {name: folder / name for name in WORKBOOKS}
     for p in overrides:

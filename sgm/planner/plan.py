@@ -10,6 +10,7 @@ from __future__ import annotations
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -444,42 +445,23 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
         status[status == RUNNING] = STEP_LIMIT
 
     arr = {k: np.moveaxis(np.array(v), 0, 1) for k, v in rec.items()}  # (B, S+1, ...)
-    return _finish(
-        fig,
-        tasks,
-        ti,
-        arr,
-        steps,
-        status,
-        code,
-        code_joint,
-        abort_step,
-        mode,
-        cl,
-        pe,
-        goal,
-        opt,
-        clock0,
-    )
+    ends = _Ends(steps, status, code, code_joint, abort_step)
+    return _finish(fig, tasks, ti, arr, ends, mode, cl, pe, goal, opt, clock0)
 
 
-def _finish(
-    fig,
-    tasks,
-    ti,
-    arr,
-    steps,
-    status,
-    code,
-    code_joint,
-    abort_step,
-    mode,
-    cl,
-    pe,
-    goal,
-    opt,
-    clock0,
-):
+class _Ends(NamedTuple):
+    """How each member's loop ended: steps taken, status, abort code, joint and step."""
+
+    steps: np.ndarray
+    status: np.ndarray
+    code: np.ndarray
+    code_joint: np.ndarray
+    abort_step: np.ndarray
+
+
+def _finish(fig, tasks, ti, arr, ends: _Ends, mode, cl, pe, goal, opt, clock0) -> PlanResult:
+    """Time the recorded paths (rate control) and assemble the PlanResult."""
+    steps, status, code, code_joint, abort_step = ends
     b, s1 = arr["strategy"].shape
     valid = np.arange(s1) <= steps[:, None]
     # points after a member finished repeat its last state (the loop kept q unchanged)
