@@ -80,6 +80,7 @@ def query(spec, dof, direction, posture, velocity, side, as_json, data_dir) -> N
         "tau_max_Nm": round(float(s.tau_max), 4),
         "mean_Nm": round(float(s.mean), 4),
         "sd_Nm": round(float(s.sd), 4),
+        "extrapolated": bool(s.extrapolated),
         "dof": dof,
         "direction": direction,
         "posture_deg": {d: pose.get(d, 0.0) for d in db.dofs},
@@ -92,6 +93,7 @@ def query(spec, dof, direction, posture, velocity, side, as_json, data_dir) -> N
             f"{agent.describe()['name']}: {dof} {direction} tau_max = "
             f"{out['tau_max_Nm']:.2f} N·m (population mean {out['mean_Nm']:.2f}, "
             f"SD {out['sd_Nm']:.2f})"
+            + (" — extrapolated beyond the measured angles" if out["extrapolated"] else "")
         )
     for w in caught:
         click.echo(f"warning: {w.message}", err=True)

@@ -68,6 +68,7 @@ def test_query_json():
         "tau_max_Nm",
         "mean_Nm",
         "sd_Nm",
+        "extrapolated",
         "dof",
         "direction",
         "posture_deg",
@@ -226,3 +227,19 @@ def test_curve_figure_lines_and_labels(db):
     assert "[deg]" in ax.get_xlabel() and "[N·m]" in ax.get_ylabel()
     elbow = curve_figure(agent_from_spec("F50", db=db), "elbow", np.zeros(len(db.dofs)))
     assert elbow.axes[0].get_lines()[0].get_label() == ("flexion, shoulder 0° (= 150°)")
+
+
+def test_query_json_says_when_strength_is_extrapolated():
+    """Issue 6 (3): measured vs extrapolated is data in every --json output."""
+    from click.testing import CliRunner
+
+    from cli.main import main
+
+    def query(deg):
+        args = ["sass", "query", "--agent", "M50", "--dof", "elbow", "--direction", "flexion"]
+        r = CliRunner().invoke(main, [*args, "--posture", f"elbow={deg}", "--json"])
+        assert r.exit_code == 0, r.output
+        return json.loads(r.output)
+
+    assert query(60)["extrapolated"] is False  # Tsunoda measured 15-105 deg
+    assert query(130)["extrapolated"] is True
