@@ -883,9 +883,9 @@ class _Builder:
         for sheet in ("figures", "landmarks", "links", "masses", "points"):
             for _ in self.rows("figures.xlsx", sheet):  # source keys
                 pass
-        measures, segments = defaultdict(set), defaultdict(set)
-        for m, sex in lengths:
-            measures[m].add(sex)
+        measures, segments = defaultdict(dict), defaultdict(set)
+        for (m, sex), fraction in lengths.items():
+            measures[m][sex] = fraction
         for seg, sex in inertia:
             segments[seg].add(sex)
         return parse_figures(

@@ -108,6 +108,18 @@ def parse_figures(tables, problems, dofs, measures, segments, bad) -> dict[str, 
                     "scale",
                     "scale 0 puts the landmark on its reference; expected a non-zero scale",
                 )
+            elif m in measures and isinstance(measures[m], dict) and measures[m]:
+                # the derived offset, not only the cell: no landmark lies a stature away
+                reach = abs(r["scale"]) * max(measures[m].values())
+                if reach > 1.0:
+                    bad(
+                        table,
+                        i,
+                        "scale",
+                        f"scale {r['scale']:g} × {m} ({max(measures[m].values()):g} of "
+                        f"stature) puts landmark {r['landmark']!r} {reach:.2f} statures from "
+                        f"{r['relative_to']!r}; expected at most 1 stature (a segment of a body)",
+                    )
             if r["landmark"] in known:
                 bad(
                     table,
@@ -258,7 +270,8 @@ def parse_figures(tables, problems, dofs, measures, segments, bad) -> dict[str, 
     return out
 
 
-def _both_sexes(sexes: set[str]) -> bool:
+def _both_sexes(sexes) -> bool:
+    sexes = set(sexes)
     return "any" in sexes or {"M", "F"} <= sexes
 
 

@@ -300,3 +300,28 @@ def test_template_copies_are_independent(tmp_path):
     shutil.copytree(default_data_dir(), out, ignore=shutil.ignore_patterns("tasks"))
     a, b = load_database(out), load_database()
     assert a is not b and np.array_equal(a.strength_tables.rom, b.strength_tables.rom)
+
+
+def test_a_derived_landmark_offset_names_its_scale_cell(data_copy):
+    """Issue 9 (5): a scale inside its cell bounds that puts a landmark more than a stature
+    from its reference is refused at the scale cell, with the derived value."""
+    from openpyxl import load_workbook
+
+    wb = load_workbook(data_copy / "figures.xlsx")
+    ws = wb["landmarks"]
+    heads = [c.value for c in ws[1]]
+    col = heads.index("scale_ratio")
+    for row in ws.iter_rows(min_row=2):
+        if row[heads.index("measure")].value == "trochanterion_height":
+            row[col].value = 2.5
+            address = row[col].coordinate
+            break
+    wb.save(data_copy / "figures.xlsx")
+    with pytest.raises(WorkbookError) as exc:
+        load_database(data_copy)
+    found = [str(p) for p in exc.value.problems]
+    assert any(
+        p.startswith(f"figures.xlsx!landmarks!{address}: scale 2.5 × trochanterion_height")
+        and "statures from 'floor'; expected at most 1 stature" in p
+        for p in found
+    ), found
