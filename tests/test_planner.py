@@ -90,9 +90,10 @@ def test_batch_equals_single_runs(db, batch):
         one = plan(task, agent_from_spec(spec, db=db), mode="static")
         k = int(one.steps[0])
         assert batch.steps[i] == k and batch.status[i] == one.status[0]
-        np.testing.assert_allclose(batch.q[i, : k + 1], one.q[0], atol=1e-9)
-        np.testing.assert_allclose(batch.t[i, : k + 1], one.t[0], atol=1e-9)
-        np.testing.assert_array_equal(batch.strategy[i, : k + 1], one.strategy[0])
+        np.testing.assert_allclose(batch.q[i, : k + 1], one.q[0, : k + 1], atol=1e-9)
+        np.testing.assert_allclose(batch.t[i, : k + 1], one.t[0, : k + 1], atol=1e-9)
+        np.testing.assert_array_equal(batch.strategy[i, : k + 1], one.strategy[0, : k + 1])
+        assert batch.reason[i] == one.reason[0]
 
 
 def test_a_step_has_the_torques_of_assess_posture(db, batch):
@@ -160,3 +161,16 @@ def test_every_plan_ends_within_its_step_cap(db, sex, pct, load, pe, cl, goal_x,
         assert np.all(np.isfinite(getattr(r, name)))
     if r.status[0] == "aborted":
         assert any(w in r.reason[0] for w in ("reach", "strength", "comfort", "progress"))
+
+
+def test_a_members_dynamic_timing_does_not_depend_on_the_batch(db):
+    """A short plan timed alone equals the same plan next to a longer one (the path
+    smoothing near a member's end sees only its own segments)."""
+    m50 = agent_from_spec("M50", db=db)
+    top = load_task("lift-top-shelf").with_(load_N=10.0)
+    alone = plan(top, m50)
+    both = plan([load_task("lift-bottom-shelf").with_(load_N=10.0), top], m50)
+    k = int(alone.steps[0])
+    assert alone.mode[0] == both.mode[1] == "dynamic" and both.steps[1] == k
+    np.testing.assert_allclose(both.t[1, : k + 1], alone.t[0, : k + 1], rtol=1e-12)
+    np.testing.assert_allclose(both.tau[1, : k + 1], alone.tau[0, : k + 1], atol=1e-9)

@@ -118,3 +118,19 @@ def test_a_load_over_time_follows_the_plans_clock(tmp_path, db):
     k = int(r.steps[0])
     expected = np.maximum(20 - 2.0 * r.t[0, : k + 1], 0)
     np.testing.assert_allclose(r.load[0, : k + 1], expected, atol=0.01)
+
+
+def test_hands_override_goes_both_ways():
+    two = load_task("lift-top-shelf-two-hands")
+    assert two.with_(hands=1).figure == "sagittal"
+    assert load_task("lift-top-shelf").with_(hands=2).figure == "sagittal-two-hands"
+    with pytest.raises(TaskError, match="hands"):
+        two.with_(hands=3)
+
+
+def test_a_load_over_time_is_planned_statically_even_on_auto(tmp_path, db):
+    text = GOOD.replace(
+        "weight_N = 10", 'kind = "table"\nover = "time_s"\nx = [0, 2]\nweight_N = [2, 12]'
+    )
+    r = plan(load_task(write(tmp_path, text)), agent_from_spec("M50", db=db))
+    assert r.mode[0] == "static"  # 2 N at the start would make auto pick dynamic

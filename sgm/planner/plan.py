@@ -32,7 +32,7 @@ __all__ = ["PlannerOptions", "plan"]
 
 RUNNING, REACHED, ABORTED, STEP_LIMIT = range(4)
 # abort codes, turned into words after the loop
-UNREACHABLE, NO_STRENGTH, EXHAUSTED, NO_PROGRESS = range(1, 5)
+UNREACHABLE, NO_STRENGTH, EXHAUSTED, NO_PROGRESS, BLOCKED = range(1, 6)
 
 
 @dataclass(frozen=True)
@@ -289,6 +289,11 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
     weight = -GRAVITY[2] * (body.mass.sum(-1) + body.base_mass)
     share = load / weight
     mode = np.where(mode == "auto", np.where(share >= opt.static_share, "static", "dynamic"), mode)
+    # a load over time is only known on the static planning clock
+    timed = np.array(
+        [tasks[i].load.over == "time_s" and tasks[i].load.kind != "constant" for i in ti]
+    )
+    mode = np.where(timed, "static", mode)
 
     rec: dict[str, list] = {
         k: []
@@ -344,14 +349,14 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
             # until rising is comfortable, Reducing Moment keeps the pelvis on the seat:
             # joints whose move would lift the seat point are left out
             rise_rate = np.swapaxes(jacobian(body, q, fig.seat), -1, -2)[..., 2]  # [m/rad]
-            gap = fig.seat_gap(q)[:, None] + rise_rate * w2 * np.radians(opt.max_joint_step_deg)
+            gap = fig.seat_gap(q)[:, None] + rise_rate * w2 * max_joint
             lifts = gap > opt.seat_contact_m
             w2 = np.where(lifts & (rising.comfort >= cl)[:, None], 0.0, w2)
         w2 = _outward(q, w2, lower, upper)
         relaxed = np.maximum(half, np.radians(opt.relaxed_cone_deg))
         # seated and not yet able to rise: lean to balance the weight (§9, Figure A10), the
         # direction free of the cone, judged by the moment of rising it reduces
-        leaning = (rising.comfort >= cl) & (rising.seat_N == 0) & (cond.seat_N > 0)
+        leaning = (rising.comfort >= cl) & (cond.seat_N > 0)
         # candidates: each strategy at the full step and at a third of it, all checked by
         # one virtual displacement (the monitor at the candidate postures)
         cand, lengths, cones = [], [], []
@@ -396,7 +401,9 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
         choice = np.where(want_pb, PULL_BACK, choice)
         exhausted = run & (choice == PULL_BACK) & (pb_stall >= opt.pull_back_patience)
         # no strategy left: abort (the Added Joints family would be tried here)
-        kind = np.where(cond.comfort >= 1.0, NO_STRENGTH, EXHAUSTED)
+        kind = np.where(
+            cond.comfort >= 1.0, NO_STRENGTH, np.where(cond.comfort >= cl, EXHAUSTED, BLOCKED)
+        )
         stop = exhausted
         status[stop], code[stop], abort_step[stop] = ABORTED, kind[stop], k
         code_joint[stop] = cond.limiting[stop]
@@ -405,12 +412,18 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
         q_new = np.take_along_axis(qc, pick[None, :, None], 0)[0]
         use_pb = run & (choice == PULL_BACK)
         if use_pb.any():
-            dq, weak = pull_back(fig, q, cond, active, np.radians(opt.pull_back_deg), links)
-            dx = np.einsum("bij,bj->bi", cond.jac, dq)
-            towards = np.sum(dx * gdir, -1) + opt.pull_back_clearance * np.linalg.norm(dx, axis=-1)
-            fix = np.where((towards > 0)[:, None], -towards[:, None] * gdir, 0.0)
-            dq = dq + dls_step(cond.jac, weak.astype(float), fix, np.full(b, opt.damping))
-            q_pb = np.clip(q + dq, lower, upper)
+            q_pb, pb_ok = _pull_back_step(
+                fig, q, cond, active, gdir, dist, load, monitor, links, opt, cl
+            )
+            # Pull Back that cannot move away without losing comfort has failed here: a
+            # goal-directed candidate that fits is taken instead, or the plan is aborted
+            fallback = use_pb & ~pb_ok & (ok_at | ok_rm)
+            choice = np.where(fallback, np.where(ok_at, AVAILABLE_TORQUE, REDUCING_MOMENT), choice)
+            failed = use_pb & ~pb_ok & ~(ok_at | ok_rm)
+            status[failed], code[failed], abort_step[failed] = ABORTED, kind[failed], k
+            code_joint[failed] = cond.limiting[failed]
+            run = status == RUNNING
+            use_pb = run & use_pb & pb_ok
             q_new = np.where(use_pb[:, None], q_pb, q_new)
             in_pb |= use_pb
         q_new = np.where(run[:, None], q_new, q)
@@ -428,13 +441,18 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
             load = _load(tasks, ti, cond.hand, path_m, clock)
             cond = monitor(q_new, load)
         gained = cond.comfort < comfort_before - 1e-4
-        pb_stall = np.where(use_pb, np.where(gained, 0, pb_stall + 1), np.where(run, 0, pb_stall))
         new_dist = np.linalg.norm(goal - cond.hand, axis=-1)
         improved = new_dist < best - 1e-4
         best = np.where(run & improved, new_dist, best)
+        # Pull Back gets new patience once comfort is regained or the hand has come closer to
+        # the goal than ever, not merely because another strategy took a step
+        renewed = run & ((cond.comfort <= opt.release * cl) | improved)
+        pb_stall = np.where(
+            use_pb, np.where(gained, 0, pb_stall + 1), np.where(renewed, 0, pb_stall)
+        )
         since_best = np.where(run, np.where(improved, 0, since_best + 1), since_best)
         stuck = run & (since_best >= opt.no_progress_steps)
-        status[stuck], code[stuck], abort_step[stuck] = ABORTED, NO_PROGRESS, k
+        status[stuck], code[stuck], abort_step[stuck] = ABORTED, NO_PROGRESS, k + 1
         code_joint[stuck] = cond.limiting[stuck]
         q = q_new
         steps = steps + run
@@ -549,6 +567,46 @@ def _finish(fig, tasks, ti, arr, ends: _Ends, mode, cl, pe, goal, opt, clock0) -
     )
 
 
+def _pull_back_step(fig, q, cond, active, gdir, dist, load, monitor, links, opt, cond_cl):
+    """The Pull Back posture (eq. 20-21) that moves the hand away from the goal, and whether
+    it does so without losing comfort or while staying within cl (else Pull Back has failed
+    at this posture).
+
+    Three variants are checked in one monitor call: the raw Pull Back step; the step with the
+    smallest weak-joint correction that turns the hand away from the goal; and that correction
+    made without the most stressed joint (so it cannot undo that joint's move). The variant
+    with the lowest comfort among those that realise a motion away from the goal is taken.
+    """
+    b = len(q)
+    body = fig.body
+    max_joint = np.radians(opt.max_joint_step_deg)
+    dq, weak = pull_back(fig, q, cond, active, np.radians(opt.pull_back_deg), links)
+    dx = np.einsum("bij,bj->bi", cond.jac, dq)
+    towards = np.sum(dx * gdir, -1) + opt.pull_back_clearance * np.linalg.norm(dx, axis=-1)
+    fix = np.where((towards > 0)[:, None], -towards[:, None] * gdir, 0.0)
+    lam = np.full(b, opt.damping)
+    worst = np.argmax(np.where(active, cond.ratio, -1.0), axis=-1)
+    others = weak & (np.arange(q.shape[-1]) != worst[:, None])
+    variants = np.stack(
+        [
+            dq,
+            dq + dls_step(cond.jac, weak.astype(float), fix, lam),
+            dq + dls_step(cond.jac, others.astype(float), fix, lam),
+        ]
+    )
+    biggest = np.max(np.abs(variants), axis=-1, keepdims=True)
+    variants = variants * np.minimum(1.0, max_joint / np.where(biggest > 0, biggest, 1.0))
+    qv = np.clip(q + variants, body.lower, body.upper)
+    cv = monitor(qv, load, with_jacobian=False)
+    goal = cond.hand + gdir * dist[:, None]
+    away = np.linalg.norm(goal - cv.hand, axis=-1) > dist + 1e-9
+    score = np.where(away, cv.comfort, np.inf)
+    pick = np.argmin(score, axis=0)
+    after = np.take_along_axis(score, pick[None], 0)[0]
+    ok = (after <= cond.comfort + 1e-12) | (after < np.asarray(cond_cl))
+    return np.take_along_axis(qv, pick[None, :, None], 0)[0], ok
+
+
 def _reason(status, code, joint, step, steps, ratio) -> str:
     if status == REACHED:
         return f"goal reached in {steps} steps"
@@ -565,5 +623,10 @@ def _reason(status, code, joint, step, steps, ratio) -> str:
         return (
             f"comfort limit exceeded at {joint} (ratio {ratio:.2f}); available_torque and "
             f"reducing_moment cannot advance and pull_back is exhausted at step {step}"
+        )
+    if code == BLOCKED:
+        return (
+            f"no strategy advances within the cone, the balance and the comfort limit "
+            f"(highest ratio {ratio:.2f}, at {joint}) and pull_back is exhausted at step {step}"
         )
     return f"no progress towards the goal for many steps; limiting joint {joint} at step {step}"

@@ -83,18 +83,16 @@ def _smooth(slope: np.ndarray, weight: np.ndarray, window: int) -> np.ndarray:
     """
     if window <= 1 or slope.shape[-2] < 2:
         return slope
-    kernel = np.ones(window)
     k = slope.shape[-2]
     pad = window // 2
 
     def run(x):
-        xp = np.concatenate(
-            [np.repeat(x[..., :1], pad, -1), x, np.repeat(x[..., -1:], pad, -1)], -1
-        )
+        # zero padding carries zero weight: a member's ends see only its own segments
+        zeros = np.zeros((*x.shape[:-1], pad))
+        xp = np.concatenate([zeros, x, zeros], -1)
         c = np.cumsum(np.concatenate([np.zeros_like(xp[..., :1]), xp], -1), -1)
         return (c[..., window:] - c[..., :-window])[..., :k]
 
-    del kernel
     wsum = run(weight)
     num = np.stack([run(weight * slope[..., j]) for j in range(slope.shape[-1])], -1)
     avg = num / np.where(wsum > 0, wsum, 1.0)[..., None]

@@ -137,8 +137,7 @@ class PlanResult:
 
     def trajectory(self, member: int = 0) -> pd.DataFrame:
         """One member's steps as a wide table (the columns of ``trajectory.csv``)."""
-        tidy = self.to_frame()
-        tidy = tidy[tidy["member"] == member]
+        tidy = self._member(member).to_frame()
         head = (
             tidy[tidy["dof"] == self.joints[0]][
                 ["step", "t_s", "strategy", "hand_x_m", "hand_y_m", "hand_z_m", "comfort"]
@@ -169,6 +168,17 @@ class PlanResult:
                 )
             )
         return pd.concat(parts, axis=1).reset_index()
+
+    def _member(self, i: int) -> PlanResult:
+        """The result of member ``i`` alone (a batch of one)."""
+        from dataclasses import fields, replace
+
+        picked = {
+            f.name: getattr(self, f.name)[i : i + 1]
+            for f in fields(self)
+            if isinstance(getattr(self, f.name), np.ndarray)
+        }
+        return replace(self, **picked)
 
     def summary(self) -> pd.DataFrame:
         """One row per member: the fields of ``summary.json``."""

@@ -30,8 +30,7 @@ def available_torque(
     ``w1_i = (τmax_i − |τ_i|) / max_n τmax_n``: the joint with more torque available moves
     more. Stress-locked and inactive joints get 0. The paper gives the size of w1, not its
     sign; ``sign="goal"`` (default) moves each joint the way that brings the hand towards the
-    goal (the sign of (Jᵀ ĝ)_i), ``sign="strength"`` towards where the joint is stronger (the
-    sign of ∂τmax/∂θ_i of the acting group, estimated by the monitor's caller).
+    goal (the sign of (Jᵀ ĝ)_i); ``sign`` is kept as the place for other readings.
     """
     avail = np.maximum(cond.tau_max - np.abs(cond.tau), 0.0)
     top = np.max(cond.tau_max, axis=-1, keepdims=True)
@@ -81,7 +80,7 @@ def reducing_moment(
         own = np.diagonal(np.moveaxis(tau, 1, -2), axis1=-2, axis2=-1)  # (2, ..., n)
         dif = np.abs(cond.tau) - np.abs(own)
     elif measure == "limiting":
-        worst = cond.limiting  # (...)
+        worst = np.argmax(np.where(active, cond.ratio, -1.0), axis=-1)  # most stressed active
         pick = np.broadcast_to(worst[None, None, ..., None], (*tau.shape[:-1], 1))
         t_worst = np.take_along_axis(tau, pick, -1)[..., 0]  # (2, n, ...)
         now = np.take_along_axis(cond.tau, worst[..., None], -1)[..., 0]

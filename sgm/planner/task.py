@@ -138,7 +138,10 @@ class Task:
             hands = overrides.pop("hands")
             if hands == 2:
                 overrides["figure"] = TWO_HANDED.get(self.figure, self.figure)
-            elif hands != 1:
+            elif hands == 1:
+                one = {two: one for one, two in TWO_HANDED.items()}
+                overrides["figure"] = one.get(self.figure, self.figure)
+            else:
                 raise TaskError(f"{self.source}: hands = {hands!r}; expected 1 or 2")
         return replace(self, **overrides)
 

@@ -104,6 +104,19 @@ def _frame(ax, r: PlanResult, members: Sequence[int]) -> None:
     ax.set_axisbelow(True)
 
 
+def _frame_all(ax, results) -> None:
+    """Axes that hold every result's path and postures (the later ones may reach further)."""
+    _frame(ax, results[0][0], [results[0][1]])
+    for r, m, _ in results[1:]:
+        k = int(r.steps[m])
+        pts = np.concatenate(
+            [r.joint_xyz[m, : k + 1].reshape(-1, 3), r.point_xyz[m, : k + 1].reshape(-1, 3)]
+        )
+        (x0, x1), (_, z1) = ax.get_xlim(), ax.get_ylim()
+        ax.set_xlim(min(x0, pts[:, 0].min() - 0.12), max(x1, pts[:, 0].max() + 0.12))
+        ax.set_ylim(-0.03, max(z1, pts[:, 2].max() + 0.12))
+
+
 def _legend(ax, handles, ncol: int = 2) -> None:
     """Below the drawing, so that it never hides the path or the goal."""
     ax.legend(
@@ -180,7 +193,7 @@ def paths_overlay(results: Sequence[tuple[PlanResult, int, str]], title: str) ->
         )
     ax.plot(*r0.goal[m0][[0, 2]], marker="*", ms=14, color="gold", mec="k", zorder=5)
     handles.append(Line2D([], [], marker="x", ls="", color="k", label="Pull Back steps"))
-    _frame(ax, r0, [m for _, m, _ in results[:1]] + [])
+    _frame_all(ax, results)
     _legend(ax, handles, ncol=1)
     ax.set_title(title, fontsize=10)
     return fig
