@@ -11,8 +11,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sass.agent import percent_capable
-
 from ..figure import Figure, JointStrengths
 from ..kinematics import _link_coms, _point_jacobian, _world_point, forward_kinematics
 from ..posture import required_torques, resisting, seat_force
@@ -68,12 +66,6 @@ class Condition:
     def limiting(self) -> np.ndarray:
         """Index of the joint with the highest ratio, (...)."""
         return np.argmax(self.ratio, axis=-1)
-
-    def percent_capable(self) -> np.ndarray:
-        """Percent of the agent's sex and age capable of each joint's torque, (..., n)."""
-        mean = resisting(self.strength.mean, self.tau)
-        sd = resisting(self.strength.sd, self.tau)
-        return percent_capable(self.tau, mean, sd)
 
 
 def hand_point(

@@ -19,7 +19,7 @@ from sass import Agent, stack
 from ..dynamics import GRAVITY
 from ..figure import Figure, build_figure
 from ..ik import dls_step, solve_ik
-from ..kinematics import balance, forward_kinematics, jacobian, point_position
+from ..kinematics import forward_kinematics, jacobian, point_position
 from ..posture import resisting
 from .monitor import AVAILABLE_TORQUE, PULL_BACK, REDUCING_MOMENT, condition, ratios
 from .path import angle_to, cone_half_angle, hand_direction, joint_increment
@@ -297,7 +297,19 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
 
     rec: dict[str, list] = {
         k: []
-        for k in ("q", "strategy", "hand", "load", "seat", "tau", "tmax", "mean", "sd", "ratio")
+        for k in (
+            "q",
+            "strategy",
+            "hand",
+            "load",
+            "seat",
+            "tau",
+            "tmax",
+            "mean",
+            "sd",
+            "ratio",
+            "margin",
+        )
     }
 
     def record(c, q_now, strategy):
@@ -311,6 +323,7 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
         rec["mean"].append(c.strength.mean)
         rec["sd"].append(c.strength.sd)
         rec["ratio"].append(c.ratio)
+        rec["margin"].append(c.margin_m)
 
     record(cond, q, np.full(b, -1))
     in_pb = np.zeros(b, dtype=bool)
@@ -503,10 +516,6 @@ def _finish(fig, tasks, ti, arr, ends: _Ends, mode, cl, pe, goal, opt, clock0) -
     from sass.agent import percent_capable
 
     pc = percent_capable(tau, resisting(arr["mean"], tau), resisting(arr["sd"], tau))
-    bal = balance(
-        fig.body, np.moveaxis(arr["q"], 1, 0), (fig.support_x[..., 0], fig.support_x[..., 1])
-    )
-    margin = np.moveaxis(bal.margin_m, 0, 1)
     masked = np.where(valid[..., None], ratio, -np.inf).max(axis=1)
     limiting = np.argmax(masked, axis=-1)
     names = [j.name for j in fig.joints]
@@ -553,7 +562,7 @@ def _finish(fig, tasks, ti, arr, ends: _Ends, mode, cl, pe, goal, opt, clock0) -
         comfort=comfort,
         percent_capable=pc,
         strategy=strategy,
-        balance_margin_m=margin,
+        balance_margin_m=arr["margin"],  # the monitor's, recorded per step
         limiting_joint=limiting,
         abort_step=abort_step,
         parent=tuple(fig.body.parent),
