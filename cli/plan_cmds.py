@@ -8,7 +8,7 @@ from pathlib import Path
 import click
 
 from sass.agent import agent_from_spec
-from sgm.planner import load_task, plan
+from sgm.planner import PlannerOptions, load_task, plan
 from sgm.report import path_figure
 
 from .params import CliError, data_option, database, parse_load, to_json, write_text_atomic
@@ -47,9 +47,16 @@ EXIT_NOT_REACHED = 3
     required=True,
     help="Folder for trajectory.csv, summary.json and path.png.",
 )
+@click.option(
+    "--paper-model",
+    is_flag=True,
+    help="The paper's torque model: only the load loads the joints (eq. 4, 17), no balance.",
+)
 @click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON.")
 @data_option
-def plan_cmd(task_name, spec, load_text, pe, comfort, hands, static, out_dir, as_json, data_dir):
+def plan_cmd(
+    task_name, spec, load_text, pe, comfort, hands, static, out_dir, paper_model, as_json, data_dir
+):
     """Plan how an agent moves a load to the goal of TASK (a shipped task or a TOML file).
 
     Shipped tasks: lift-bottom-shelf, lift-middle-shelf, lift-top-shelf (and their
@@ -68,7 +75,8 @@ def plan_cmd(task_name, spec, load_text, pe, comfort, hands, static, out_dir, as
         "hands": None if hands is None else (1 if hands == "one" else 2),
         "mode": None if static is None else ("static" if static else "dynamic"),
     }
-    result = plan(task, agent, **overrides)
+    options = PlannerOptions.lee1990() if paper_model else PlannerOptions()
+    result = plan(task, agent, options, **overrides)
     row = result.summary().iloc[0].to_dict()
     if row["reason"].startswith("goal out of reach"):
         raise CliError(
@@ -91,7 +99,7 @@ def plan_cmd(task_name, spec, load_text, pe, comfort, hands, static, out_dir, as
         counts = ", ".join(f"{k} {v}" for k, v in row["strategy_counts"].items() if v)
         click.echo(
             f"{row['agent']} · {row['task']} · {row['load_N']:g} N · pe {row['pe']:g} · "
-            f"cl {row['comfort_level']:g} · {row['mode']}\n"
+            f"cl {row['comfort_level']:g} · {row['mode']} · torques: {row['torque_model']}\n"
             f"{row['status']}: {row['reason']}\n"
             f"{row['steps']} steps, {row['duration_s']:.2f} s of motion, hand path "
             f"{row['path_length_m']:.2f} m (straight line {row['straight_line_m']:.2f} m)\n"

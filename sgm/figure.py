@@ -51,12 +51,20 @@ class Figure:
     support_x: np.ndarray  # (..., 2) heel and toe x [m]
     landmarks: Mapping[str, np.ndarray]
     seat_height_m: np.ndarray | None = None  # height of the seat surface [m], seated figures
+    #: Whether the segments' own weight loads the joints. False is the paper's torque model
+    #: (Lee et al. 1990, eq. 4 and 17): only the force trajectory F loads them.
+    segment_weight: bool = True
 
     def with_seat_height(self, height_m) -> Figure:
         """A copy whose seat surface is at ``height_m`` [m]."""
         if self.seat is None:
             raise SgmError(f"figure {self.name!r} has no seat; expected a seated figure")
         return replace(self, seat_height_m=np.asarray(height_m, dtype=float))
+
+    def with_segment_weight(self, on: bool) -> Figure:
+        """A copy whose joints do (True) or do not (False, the paper's eq. 4 and 17) carry
+        the segments' own weight."""
+        return replace(self, segment_weight=bool(on))
 
     def seat_gap(self, q) -> np.ndarray:
         """Height of the seat point above the seat surface [m] (< 0: pressed into it)."""

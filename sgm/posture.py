@@ -137,13 +137,14 @@ def required_torques(
     f_ext = [(e, -share[..., None] * UP) for e in fig.end_effectors]
     if fig.seat is not None:
         f_ext.append((fig.seat, np.asarray(seat_force_N, dtype=float)[..., None] * UP))
+    gravity = GRAVITY if fig.segment_weight else (0.0, 0.0, 0.0)
     if qdot is None and qddot is None:
         frames = forward_kinematics(body, q) if frames is None else frames
-        return holding_torques_at(body, frames, f_ext=f_ext)
+        return holding_torques_at(body, frames, gravity, f_ext=f_ext)
     zero = np.zeros(np.broadcast_shapes(q.shape, (*body.batch_shape, body.n_dof)))
     qdot = zero if qdot is None else qdot
     qddot = zero if qddot is None else qddot
-    return inverse_dynamics(body, q, qdot, qddot, f_ext=f_ext)
+    return inverse_dynamics(body, q, qdot, qddot, gravity, f_ext=f_ext)
 
 
 def seat_force(

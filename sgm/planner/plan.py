@@ -85,7 +85,29 @@ class PlannerOptions:
         displacement (sine of the angle past perpendicular).
     damping
         λ of the damped least-squares joint increments [m].
+    segment_weight
+        Whether the segments' own weight loads the joints. ``False`` is the paper's torque
+        model: eq. 4 and 17 carry only the force trajectory F (the chair rise's body weight
+        is itself a force trajectory, §9). :meth:`lee1990` sets it.
+    enter_discomfort
+        When no comfortable step approaches the goal, Reducing Moment may step into
+        discomfort (cl ≤ r < 1): "a path towards the goal is still possible as long as the
+        maximum strength is not surpassed" (§7); discomfort is the zone of Reducing Moment
+        and Pull Back (§8, Figure 4).
     """
+
+    @classmethod
+    def lee1990(cls, **changes) -> PlannerOptions:
+        """The paper's model: only the force trajectory loads the joints (eq. 4, 17) and the
+        figure keeps no balance (the paper's figure had none). Under it the Figure 2 agent
+        ``paper1990`` can hold the §9 loads; with the segments' weight it cannot hold its own
+        arm level at cl = 0.5 (docs/algorithm.md)."""
+        return cls(**{"segment_weight": False, "keep_balance": False, **changes})
+
+    @property
+    def torque_model(self) -> str:
+        """``full`` (segments and load) or ``load only`` (the paper's eq. 4 and 17)."""
+        return "full" if self.segment_weight else "load only"
 
     def __post_init__(self) -> None:
         for name in ("stress_lock", "release", "static_share", "pull_back_clearance"):
@@ -119,6 +141,8 @@ class PlannerOptions:
     keep_balance: bool = True
     cone_slack_deg: float = 1.0
     relaxed_cone_deg: float = 80.0
+    segment_weight: bool = True
+    enter_discomfort: bool = True
 
 
 _TASK_OVERRIDES = {
@@ -202,7 +226,7 @@ def plan(
     if len({t.figure for t in tasks}) != 1:
         raise TaskError("plan() takes tasks of one figure; plan each figure separately")
     member_agent, ti = _members(tasks, agents)
-    fig = build_figure(member_agent, tasks[0].figure)
+    fig = build_figure(member_agent, tasks[0].figure).with_segment_weight(opt.segment_weight)
     joints = [j.name for j in fig.joints]
     dofs = [j.strength_dof for j in fig.joints]
     for t in tasks:
@@ -397,6 +421,15 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
             # not move further out
             steady = (cc.margin_m >= 0) | (cc.margin_m >= cond.margin_m) | (cc.seat_N > 0)
             good &= steady
+        if opt.enter_discomfort:
+            # no comfortable step approaches the goal: Reducing Moment may step into
+            # discomfort while no joint's strength is surpassed (§7, "a path towards the goal
+            # is still possible as long as the maximum strength is not surpassed")
+            bold = fits[2:] & closer[2:] & (cc.comfort[2:] < 1.0)
+            if opt.keep_balance:
+                bold &= steady[2:]
+            stuck_now = ~good.any(axis=0)
+            good[2:] = np.where(stuck_now, bold, good[2:])
         if leaning.any():
             lean = monitor(qc[2:], load, seat_N=np.zeros(b), with_jacobian=False)
             eased = (
@@ -572,6 +605,7 @@ def _finish(fig, tasks, ti, arr, ends: _Ends, mode, cl, pe, goal, opt, clock0) -
         seat_height_m=np.broadcast_to(
             np.nan if fig.seat_height_m is None else fig.seat_height_m, (b,)
         ).astype(float),
+        torque_model=opt.torque_model,
         compute_time_s=time.perf_counter() - clock0,
     )
 

@@ -50,6 +50,8 @@ class PlanResult:
         (B, S+1, n, 3), the body points' names and links, and their positions (B, S+1, p, 3).
     seat_height_m
         Height of the seat surface [m] of a seated figure, NaN otherwise, (B,).
+    torque_model
+        ``full`` (segments and load load the joints) or ``load only`` (the paper's eq. 4, 17).
     compute_time_s
         Wall time of the whole batch [s].
     """
@@ -85,6 +87,7 @@ class PlanResult:
     points: tuple[tuple[str, int], ...]
     point_xyz: np.ndarray
     seat_height_m: np.ndarray
+    torque_model: str
     compute_time_s: float
 
     def __post_init__(self) -> None:
@@ -201,6 +204,7 @@ class PlanResult:
             "pe": float(self.pe[i]),
             "comfort_level": float(self.comfort_level[i]),
             "mode": str(self.mode[i]),
+            "torque_model": self.torque_model,
             "steps": k,
             "duration_s": float(self.t[i, k]),
             "path_length_m": float(np.sum(np.linalg.norm(np.diff(hand, axis=0), axis=-1))),
