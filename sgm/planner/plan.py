@@ -94,6 +94,10 @@ class PlannerOptions:
         discomfort (cl ≤ r < 1): "a path towards the goal is still possible as long as the
         maximum strength is not surpassed" (§7); discomfort is the zone of Reducing Moment
         and Pull Back (§8, Figure 4).
+    pair_hands
+        With two end effectors holding one load, each left/right pair of joints moves
+        together (their increments are averaged), so the hands stay on the object; the
+        weaker side's ratio still limits.
     """
 
     @classmethod
@@ -143,6 +147,7 @@ class PlannerOptions:
     relaxed_cone_deg: float = 80.0
     segment_weight: bool = True
     enter_discomfort: bool = True
+    pair_hands: bool = True
 
 
 _TASK_OVERRIDES = {
@@ -255,6 +260,23 @@ def _active(fig: Figure, tasks, ti) -> np.ndarray:
     return np.array(rows, dtype=bool)[ti]
 
 
+def _pairing(fig: Figure, effectors) -> np.ndarray:
+    """The projection (n, n) that averages the increments of each left/right pair of joints
+    (same strength DOF) when two or more end effectors hold one load, so that the hands stay
+    together; the identity otherwise."""
+    n = fig.body.n_dof
+    pair = np.eye(n)
+    if len(effectors) < 2:
+        return pair
+    sided: dict[str, list[int]] = {}
+    for i, j in enumerate(fig.joints):
+        if j.side in ("left", "right"):
+            sided.setdefault(j.strength_dof, []).append(i)
+    for rows in sided.values():
+        pair[np.ix_(rows, rows)] = 1.0 / len(rows)
+    return pair
+
+
 def _reachable(fig, q0, goal, effectors, active, tol) -> np.ndarray:
     """Whether the goal is within reach of the (first) effector, offset as the mean is."""
     first = point_position(fig.body, q0, effectors[0])
@@ -279,6 +301,7 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
     cap = _per_task(tasks, ti, "max_steps", int)
     links = tuple(body.points[e][0] for e in effectors)
     delta = np.radians(opt.moment_delta_deg)
+    pair = _pairing(fig, effectors) if opt.pair_hands else np.eye(body.n_dof)
 
     def monitor(qq, load, **kw):
         return condition(
@@ -406,7 +429,7 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
                 cand.append(dq)
                 lengths.append(length)
                 cones.append(np.where(free, np.pi, cone))
-        qc = np.clip(q + np.stack(cand), lower, upper)  # (4, B, n): AT, AT/3, RM, RM/3
+        qc = np.clip(q + np.stack(cand) @ pair.T, lower, upper)  # (4, B, n): AT, AT/3, RM, RM/3
         cc = monitor(qc, load, with_jacobian=False)
         closer = np.linalg.norm(goal - cc.hand, axis=-1) < dist - 1e-6
         # the realised hand motion (not only its linear prediction) must stay in the cone
@@ -428,7 +451,7 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
             bold = fits[2:] & closer[2:] & (cc.comfort[2:] < 1.0)
             if opt.keep_balance:
                 bold &= steady[2:]
-            stuck_now = ~good.any(axis=0)
+            stuck_now = ~good.any(axis=0) & ~discomfort
             good[2:] = np.where(stuck_now, bold, good[2:])
         if leaning.any():
             lean = monitor(qc[2:], load, seat_N=np.zeros(b), with_jacobian=False)
@@ -459,7 +482,7 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
         use_pb = run & (choice == PULL_BACK)
         if use_pb.any():
             q_pb, pb_ok = _pull_back_step(
-                fig, q, cond, active, gdir, dist, load, monitor, links, opt, cl
+                fig, q, cond, active, gdir, dist, load, monitor, links, opt, cl, pair
             )
             # Pull Back that cannot move away without losing comfort has failed here: a
             # goal-directed candidate that fits is taken instead, or the plan is aborted
@@ -610,15 +633,17 @@ def _finish(fig, tasks, ti, arr, ends: _Ends, mode, cl, pe, goal, opt, clock0) -
     )
 
 
-def _pull_back_step(fig, q, cond, active, gdir, dist, load, monitor, links, opt, cond_cl):
+def _pull_back_step(fig, q, cond, active, gdir, dist, load, monitor, links, opt, cond_cl, pair):
     """The Pull Back posture (eq. 20-21) that moves the hand away from the goal, and whether
     it does so without losing comfort or while staying within cl (else Pull Back has failed
     at this posture).
 
-    Three variants are checked in one monitor call: the raw Pull Back step; the step with the
-    smallest weak-joint correction that turns the hand away from the goal; and that correction
-    made without the most stressed joint (so it cannot undo that joint's move). The variant
-    with the lowest comfort among those that realise a motion away from the goal is taken.
+    Four variants are checked in one monitor call: the raw Pull Back step; the step with the
+    smallest weak-joint correction that turns the hand away from the goal; that correction
+    made without the most stressed joint (so it cannot undo that joint's move); and the
+    correction made by every other active joint (when the most stressed joint is the one next
+    to the hand, the weak joints alone cannot move it away). The variant with the lowest
+    comfort among those that realise a motion away from the goal is taken.
     """
     b = len(q)
     body = fig.body
@@ -629,14 +654,17 @@ def _pull_back_step(fig, q, cond, active, gdir, dist, load, monitor, links, opt,
     fix = np.where((towards > 0)[:, None], -towards[:, None] * gdir, 0.0)
     lam = np.full(b, opt.damping)
     worst = np.argmax(np.where(active, cond.ratio, -1.0), axis=-1)
-    others = weak & (np.arange(q.shape[-1]) != worst[:, None])
+    stressed = np.arange(q.shape[-1]) == worst[:, None]
+    others = weak & ~stressed
     variants = np.stack(
         [
             dq,
             dq + dls_step(cond.jac, weak.astype(float), fix, lam),
             dq + dls_step(cond.jac, others.astype(float), fix, lam),
+            dq + dls_step(cond.jac, (active & ~stressed).astype(float), fix, lam),
         ]
     )
+    variants = variants @ pair.T
     biggest = np.max(np.abs(variants), axis=-1, keepdims=True)
     variants = variants * np.minimum(1.0, max_joint / np.where(biggest > 0, biggest, 1.0))
     qv = np.clip(q + variants, body.lower, body.upper)
