@@ -28,6 +28,8 @@ def test_plan_writes_trajectory_summary_and_picture(tmp_path):
         "load_N",
         "pe",
         "comfort_level",
+        "mode",
+        "torque_model",
         "steps",
         "duration_s",
         "path_length_m",
@@ -98,6 +100,18 @@ def test_overrides_reach_the_plan(tmp_path):
     assert (s["pe"], s["comfort_level"], s["mode"]) == (0.1, 0.6, "static")
     rows = list(csv.DictReader((tmp_path / "o" / "trajectory.csv").open()))
     assert "q_shoulder_l_deg" in rows[0]  # the two-handed figure
+    assert s["torque_model"] == "full"
+
+
+def test_paper_model_lifts_with_the_figure2_agent(tmp_path):
+    """--paper-model: only the load loads the joints (eq. 4, 17), so the Figure 2 agent can
+    lift the paper's 45 N from the top shelf with both hands."""
+    args = ["lift-top-shelf-two-hands", "--agent", "paper1990", "--load", "45N", "--pe", "0.15"]
+    full = run("plan", *args, "--json", "--out", str(tmp_path / "full"))
+    paper = run("plan", *args, "--paper-model", "--json", "--out", str(tmp_path / "paper"))
+    assert full.exit_code == 3 and json.loads(full.output)["torque_model"] == "full"
+    assert paper.exit_code == 0, paper.output
+    assert json.loads(paper.output)["torque_model"] == "load only"
 
 
 def test_bad_input_is_one_line_and_exit_2(tmp_path):

@@ -3,8 +3,8 @@
 Each test names the figure and the sentence it checks. They run with the standard agents
 for which our strength data reproduce the behaviour (M50; F50 where the paper's agent is
 weaker than M50). The paper's own agent, ``paper1990`` (the M50 body with the upper-limb
-strengths of Figure 2), is weaker than the paper's lifts allow with our strength curves:
-those runs are strict expected failures, so the day they pass the suite says so
+strengths of Figure 2), runs under the paper's own torque model, two-handed; the claims it
+does not reproduce with our strength curves are strict expected failures
 (docs/algorithm.md, "What the paper's results become").
 """
 
@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from sass import agent_from_spec
-from sgm.planner import STRATEGIES, load_task, plan
+from sgm.planner import STRATEGIES, PlannerOptions, load_task, plan
 
 PB = STRATEGIES.index("pull_back")
 RM = STRATEGIES.index("reducing_moment")
@@ -126,15 +126,100 @@ def test_a9_a11_rising_from_a_chair_leans_forward_then_stands(db):
     assert r.balance_margin_m[0, k] > 0
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="paper1990's upper limb (Figure 2 strengths) cannot hold these loads at cl = 0.5 "
-    "with our curves: it aborts (docs/algorithm.md)",
-)
-@pytest.mark.parametrize(
-    "task, load, pe",
-    [("lift-bottom-shelf", 10, 0.3), ("lift-middle-shelf", 20, 0.3), ("lift-top-shelf", 30, 0.15)],
-)
-def test_paper1990_agent_reaches_the_papers_goals(db, task, load, pe):
-    _, s = lift(db, "paper1990", task, load, pe)
+# -- the paper's own agent, under the paper's own torque model -------------------------------
+# paper1990 has the upper limb of Figure 2 (shoulder flexion 24 N·m): with the segments'
+# weight it cannot hold its own arm level at cl = 0.5, so its runs use the paper's model
+# (PlannerOptions.lee1990: only the force trajectory loads the joints, eq. 4 and 17). One
+# hand's Figure 2 wrist cannot hold 30-45 N at the grip (tests/test_torque_model.py), so the
+# box is held with both hands.
+
+
+@pytest.fixture(scope="module")
+def paper(db):
+    runs = {
+        "bottom10": ("lift-bottom-shelf-two-hands", 10, 0.3),
+        "bottom20": ("lift-bottom-shelf-two-hands", 20, 0.3),
+        "middle20": ("lift-middle-shelf-two-hands", 20, 0.3),
+        "middle30": ("lift-middle-shelf-two-hands", 30, 0.15),
+        "top30": ("lift-top-shelf-two-hands", 30, 0.15),
+        "top45": ("lift-top-shelf-two-hands", 45, 0.15),
+    }
+    agent = agent_from_spec("paper1990", db=db)
+    out = {}
+    for k, (task, load, pe) in runs.items():
+        r = plan(load_task(task), agent, PlannerOptions.lee1990(), load_N=load, pe=pe)
+        out[k] = (r, r.summary().iloc[0])
+    return out
+
+
+@pytest.mark.parametrize("run", ["bottom10", "bottom20", "middle20", "top30", "top45"])
+def test_paper1990_reaches_the_papers_goals(paper, run):
+    _, s = paper[run]
     assert s["status"] == "reached"
+    assert s["torque_model"] == "load only"
+
+
+def test_paper1990_a1_a3_light_load_is_dynamic_and_rides_the_limit(paper):
+    r, s = paper["bottom10"]
+    assert s["mode"] == "dynamic"
+    assert s["max_comfort"] == pytest.approx(0.5, abs=1e-6)
+    np.testing.assert_allclose(r.qdot[0, [0, s["steps"]]], 0.0, atol=1e-12)
+
+
+def test_paper1990_a4_heavier_bottom_lift_is_rough(paper):
+    _, s = paper["bottom20"]
+    assert s["strategy_counts"]["reducing_moment"] > 0
+    assert s["strategy_switches"] > 10
+
+
+def test_paper1990_a6_middle_shelf_is_less_jagged(paper):
+    assert paper["middle20"][1]["strategy_switches"] < paper["bottom20"][1]["strategy_switches"]
+
+
+def test_paper1990_a8_heavier_top_lift_pulls_back_at_once_and_more(paper):
+    _, s30 = paper["top30"]
+    _, s45 = paper["top45"]
+    assert s45["first_pull_back_step"] <= 2 < s30["first_pull_back_step"]
+    assert s45["strategy_counts"]["pull_back"] > 2 * s30["strategy_counts"]["pull_back"]
+
+
+# What the paper says and paper1990 does not do with our curves (docs/algorithm.md, "What
+# the paper's results become"): strict expected failures, so the day one holds the suite says
+# so.
+DEVIATION = "paper1990 deviates from the paper here with our curves (docs/algorithm.md)"
+
+
+@pytest.mark.xfail(strict=True, reason=DEVIATION)
+def test_paper1990_a1_light_load_never_pulls_back(paper):
+    assert paper["bottom10"][1]["strategy_counts"]["pull_back"] == 0
+
+
+@pytest.mark.xfail(strict=True, reason=DEVIATION)
+def test_paper1990_a4_heavier_load_draws_the_hand_closer(paper):
+    reach = [
+        r.hand[0, : s["steps"] + 1, 0].max() for r, s in (paper["bottom10"], paper["bottom20"])
+    ]
+    assert reach[1] < reach[0] - 0.005
+
+
+@pytest.mark.xfail(strict=True, reason=DEVIATION)
+def test_paper1990_a6_middle_shelf_starts_more_comfortable(paper):
+    assert paper["middle20"][0].comfort[0, 0] < paper["bottom20"][0].comfort[0, 0]
+
+
+@pytest.mark.xfail(strict=True, reason=DEVIATION)
+def test_paper1990_a7_heavier_middle_lift_pulls_back_at_once_then_reaches(paper):
+    _, s = paper["middle30"]
+    assert s["first_pull_back_step"] == 1
+    assert s["status"] == "reached"
+
+
+@pytest.mark.xfail(strict=True, reason=DEVIATION)
+def test_paper1990_a8_heavier_top_lift_shifts_and_deviates_more(paper):
+    _, s30 = paper["top30"]
+    _, s45 = paper["top45"]
+    assert s45["strategy_switches"] > s30["strategy_switches"]
+    assert (
+        s45["path_length_m"] / s45["straight_line_m"]
+        > s30["path_length_m"] / s30["straight_line_m"]
+    )

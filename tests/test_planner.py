@@ -174,3 +174,56 @@ def test_a_members_dynamic_timing_does_not_depend_on_the_batch(db):
     assert alone.mode[0] == both.mode[1] == "dynamic" and both.steps[1] == k
     np.testing.assert_allclose(both.t[1, : k + 1], alone.t[0, : k + 1], rtol=1e-12)
     np.testing.assert_allclose(both.tau[1, : k + 1], alone.tau[0, : k + 1], atol=1e-9)
+
+
+def _rm_comfort_steps(r):
+    """(entered, rose) over the Reducing Moment steps of every member: steps from comfort into
+    discomfort, and steps that raised the comfort while already in discomfort."""
+    c, cl = r.comfort, r.comfort_level[:, None]
+    rm = r.strategy[:, 1:] == RM
+    before, after = c[:, :-1], c[:, 1:]
+    entered = rm & (before < cl) & (after >= cl)
+    rose = rm & (before >= cl) & (after > before + 1e-12)
+    return entered, rose, after
+
+
+def test_reducing_moment_enters_discomfort_only_from_comfort(db, batch):
+    """§7: a path towards the goal is still possible while no strength is surpassed, so
+    Reducing Moment may step from comfort into discomfort (r < 1); once in discomfort it may
+    not raise the comfort further (Pull Back must regain it)."""
+    paper = plan(
+        load_task("lift-middle-shelf-two-hands"),
+        agent_from_spec("paper1990", db=db),
+        PlannerOptions.lee1990(),
+        load_N=30.0,
+        pe=0.15,
+    )
+    entered_any = 0
+    for r in (batch, paper):
+        entered, rose, after = _rm_comfort_steps(r)
+        assert not rose.any()
+        assert np.all(after[entered] < 1.0)
+        entered_any += entered.sum()
+    assert entered_any > 0  # the case occurs
+
+
+def test_two_hands_on_one_load_stay_together(db):
+    """With pair_hands the left and right arm joints move together, so the grips keep the
+    same x and z (they differ only across the body, in y) while the stronger right side and
+    weaker left side have different ratios; without it they drift apart."""
+    task = load_task("lift-top-shelf-two-hands")
+    agent = agent_from_spec("paper1990", db=db)
+    runs = [
+        plan(task, agent, PlannerOptions.lee1990(pair_hands=on), load_N=45.0, pe=0.15)
+        for on in (True, False)
+    ]
+    gaps = []
+    for r in runs:
+        names = [p for p, _ in r.points]
+        k = int(r.steps[0])
+        right, left = (r.point_xyz[0, : k + 1, names.index(g)] for g in ("grip_r", "grip_l"))
+        gaps.append(np.abs(right - left)[:, [0, 2]].max())
+    i_r, i_l = runs[0].joints.index("wrist_r"), runs[0].joints.index("wrist_l")
+    assert runs[0].ratio[0, 0, i_l] > runs[0].ratio[0, 0, i_r]  # handedness
+    assert gaps[0] < 1e-9
+    assert gaps[1] > 0.02  # [m]
