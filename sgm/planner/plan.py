@@ -7,6 +7,7 @@ the joints of the figure — never over members.
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -21,7 +22,7 @@ from ..figure import Figure, build_figure
 from ..ik import dls_step, solve_ik
 from ..kinematics import forward_kinematics, jacobian, point_position
 from ..posture import resisting
-from .monitor import AVAILABLE_TORQUE, PULL_BACK, REDUCING_MOMENT, condition, ratios
+from .monitor import AVAILABLE_TORQUE, PULL_BACK, REDUCING_MOMENT, Condition, condition, ratios
 from .path import angle_to, cone_half_angle, hand_direction, joint_increment
 from .rate import MAX_RAD_S, dynamic_timing, static_timing
 from .result import PlanResult
@@ -419,22 +420,22 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
         leaning = (rising.comfort >= cl) & (cond.seat_N > 0)
         # candidates: each strategy at the full step and at a third of it, all checked by
         # one virtual displacement (the monitor at the candidate postures)
-        cand, lengths, cones = [], [], []
-        for w, cone, free in ((w1, half, False), (w2, relaxed, leaning)):
-            d, length = hand_direction(cond.jac, w, gdir, cone, free)
-            for scale in (1.0, 1.0 / 3.0):
-                dq = joint_increment(
-                    cond.jac, w, d, h * scale, opt.damping, max_joint, q, (lower, upper)
-                )
-                cand.append(dq)
-                lengths.append(length)
-                cones.append(np.where(free, np.pi, cone))
-        qc = np.clip(q + np.stack(cand) @ pair.T, lower, upper)  # (4, B, n): AT, AT/3, RM, RM/3
-        cc = monitor(qc, load, with_jacobian=False)
+        # (stacked on a leading axis of 4: AT, AT/3, RM, RM/3, so that each function runs once)
+        free = np.stack([np.zeros(b, dtype=bool), np.broadcast_to(leaning, (b,))])
+        d, length = hand_direction(
+            cond.jac, np.stack([w1, w2]), gdir, np.stack([half, relaxed]), free
+        )
+        w4, d4 = np.repeat(np.stack([w1, w2]), 2, axis=0), np.repeat(d, 2, axis=0)
+        h4 = h * np.array([1.0, 1.0 / 3.0, 1.0, 1.0 / 3.0])[:, None]
+        dq = joint_increment(cond.jac, w4, d4, h4, opt.damping, max_joint, q, (lower, upper))
+        lengths = np.repeat(length, 2, axis=0)
+        cones = np.repeat(np.where(free, np.pi, np.stack([half, relaxed])), 2, axis=0)
+        qc = np.clip(q + dq @ pair.T, lower, upper)  # (4, B, n): AT, AT/3, RM, RM/3
+        cc = monitor(qc, load)
         closer = np.linalg.norm(goal - cc.hand, axis=-1) < dist - 1e-6
         # the realised hand motion (not only its linear prediction) must stay in the cone
         turn = angle_to(cc.hand - cond.hand, gdir)
-        fits = (np.stack(lengths) > 1e-9) & (turn <= np.stack(cones) + slack)
+        fits = (lengths > 1e-9) & (turn <= cones + slack)
         rm_limit = np.where(discomfort, np.minimum(cond.comfort, 1.0), cl)
         good = (
             fits & closer & (cc.comfort <= np.stack([cl - 1e-12, cl - 1e-12, rm_limit, rm_limit]))
@@ -499,7 +500,10 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
 
         hand_before = cond.hand
         comfort_before = cond.comfort
-        cond = monitor(q_new, load)
+        if use_pb.any():
+            cond = monitor(q_new, load)
+        else:  # the candidate monitored at q_new is the next condition: no second pass
+            cond = _pick_condition(cc, pick, run, cond)
         moved = np.linalg.norm(cond.hand - hand_before, axis=-1)
         path_m = path_m + np.where(run, moved, 0.0)
         v = opt.static_speed_m_s * np.maximum(1.0 - np.maximum(comfort_before, cond.comfort), 0.1)
@@ -534,6 +538,24 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
     arr = {k: np.moveaxis(np.array(v), 0, 1) for k, v in rec.items()}  # (B, S+1, ...)
     ends = _Ends(steps, status, code, code_joint, abort_step)
     return _finish(fig, tasks, ti, arr, ends, mode, cl, pe, goal, opt, clock0)
+
+
+def _pick_condition(cc: Condition, pick: np.ndarray, take: np.ndarray, old: Condition):
+    """Member i's condition: candidate ``pick[i]`` of ``cc`` (4, B, ...) where ``take[i]``,
+    else ``old``'s."""
+
+    members = np.arange(len(pick))
+
+    def one(v, o):
+        chosen = np.asarray(v)[pick, members]
+        return np.where(take.reshape((-1,) + (1,) * (chosen.ndim - 1)), chosen, o)
+
+    fields = {f.name: getattr(cc, f.name) for f in dataclasses.fields(cc)}
+    out = {
+        k: (type(v)(*map(one, v, getattr(old, k))) if k == "strength" else one(v, getattr(old, k)))
+        for k, v in fields.items()
+    }
+    return Condition(**out)
 
 
 class _Ends(NamedTuple):
