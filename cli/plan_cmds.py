@@ -50,7 +50,8 @@ EXIT_NOT_REACHED = 3
 @click.option(
     "--paper-model",
     is_flag=True,
-    help="The paper's torque model: only the load loads the joints (eq. 4, 17), no balance.",
+    help="The paper's torque model: the segments' weight does not load the joints, only the "
+    "load and inertia (eq. 4, 17); no balance.",
 )
 @click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON.")
 @data_option
@@ -97,6 +98,8 @@ def plan_cmd(
         click.echo(to_json(row))
     else:
         counts = ", ".join(f"{k} {v}" for k, v in row["strategy_counts"].items() if v)
+        pc = row["min_percent_capable"]
+        capable = "% capable n/a" if pc is None else f"min {pc:.1f} % capable"
         click.echo(
             f"{row['agent']} · {row['task']} · {row['load_N']:g} N · pe {row['pe']:g} · "
             f"cl {row['comfort_level']:g} · {row['mode']} · torques: {row['torque_model']}\n"
@@ -104,8 +107,7 @@ def plan_cmd(
             f"{row['steps']} steps, {row['duration_s']:.2f} s of motion, hand path "
             f"{row['path_length_m']:.2f} m (straight line {row['straight_line_m']:.2f} m)\n"
             f"strategies: {counts}; {row['strategy_switches']} switches\n"
-            f"max comfort {row['max_comfort']:.2f}, limiting {row['limiting_dof']}, min "
-            f"{row['min_percent_capable']:.1f} % capable; "
+            f"max comfort {row['max_comfort']:.2f}, limiting {row['limiting_dof']}, {capable}; "
             f"planned in {row['compute_time_s']:.2f} s\n"
             f"wrote {out_dir}/trajectory.csv, summary.json, path.png"
         )

@@ -35,7 +35,7 @@ def main() -> None:
             (plan(load_task(task), agent, options, load_N=load, pe=pe), 0, f"{load} N, pe {pe}")
             for load, pe in runs
         ]
-        model = "" if options.segment_weight else ", torques of the load only"
+        model = "" if options.segment_weight else ", no segment weight"
         title = f"{spec} · {task} (paper Figure {figure}{model})"
         paths_overlay(results, title).savefig(OUT / f"{name}.png", dpi=110)
     chair = plan(load_task("rise-from-chair"), agent_from_spec("M50"))

@@ -1,7 +1,8 @@
 """Static assessment of a posture: required torques against strength, as 3DSSPP reports it.
 
 For each joint: the torque the actuators must produce to hold the posture (gravity of the
-segments and the load, ``g(q) − Jᵀ F``), the muscle group that must act (from the torque's
+segments and the load, ``g(q) − Jᵀ F``; g = 0 for a figure without ``segment_weight``, the
+paper's eq. 17), the muscle group that must act (from the torque's
 sign), that group's τmax at this posture (own and neighbour angles, the agent's scaling,
 handedness and fatigue, times the number of limbs the joint stands for), the ratio, and the
 percent of the agent's sex capable of it.
@@ -128,6 +129,9 @@ def required_torques(
     """Actuator torques [N·m]: ``M q̈ + C q̇ + g(q) − Σ Jᵀ F`` for a weight ``load_N`` [N]
     shared by the end effectors and an upward seat force [N] at the seat point.
 
+    ``g(q)``, the segments' weight, is 0 when ``fig.segment_weight`` is False (the paper's
+    eq. 4 and 17, where only the force trajectory F loads the joints).
+
     With ``qdot`` and ``qddot`` [rad/s, rad/s²] omitted (zero) this is the static torque;
     ``frames`` (``forward_kinematics(fig.body, q)``), if given, saves a kinematics pass.
     """
@@ -150,8 +154,9 @@ def required_torques(
 def seat_force(
     fig: Figure, q: np.ndarray, load_N=0.0, contact_m: float = 1e-3, frames=None
 ) -> np.ndarray:
-    """The upward seat force [N] that best relieves the joints, between 0 and the weight of
-    body and load.
+    """The upward seat force [N] that best relieves the joints, between 0 and the weight
+    that loads the body: the body's and the load's (the load's alone without
+    ``fig.segment_weight``).
 
     Feet and seat together make the seated figure statically indeterminate; while the seat
     point touches the seat surface (within ``contact_m`` [m], 1 mm by default) we take the
@@ -163,8 +168,9 @@ def seat_force(
     a = tau0 - required_torques(fig, q, load_N, 1.0, frames=frames)  # τ(F) = τ0 − F·a
     w = 1.0 / np.maximum(resisting(fig.tau_max(q), tau0), 1e-6) ** 2
     f = np.sum(w * tau0 * a, -1) / np.maximum(np.sum(w * a * a, -1), 1e-12)
-    # the feet must still push down, not pull: at most body weight plus the load
-    weight = -GRAVITY[2] * (fig.body.mass.sum(-1) + fig.body.base_mass) + np.asarray(load_N)
+    # the feet must still push down, not pull: at most the weight that loads the body
+    body_weight = -GRAVITY[2] * (fig.body.mass.sum(-1) + fig.body.base_mass)
+    weight = (body_weight if fig.segment_weight else 0.0) + np.asarray(load_N)
     link, offset = fig.body.points[fig.seat]
     gap = _world_point(frames, link, offset)[..., 2] - fig.seat_height_m
     touching = gap <= contact_m

@@ -111,7 +111,12 @@ def test_paper_model_lifts_with_the_figure2_agent(tmp_path):
     paper = run("plan", *args, "--paper-model", "--json", "--out", str(tmp_path / "paper"))
     assert full.exit_code == 3 and json.loads(full.output)["torque_model"] == "full"
     assert paper.exit_code == 0, paper.output
-    assert json.loads(paper.output)["torque_model"] == "load only"
+    summary = json.loads(paper.output)
+    assert summary["torque_model"] == "no segment weight"
+    assert summary["options"]["segment_weight"] is False
+    assert summary["min_percent_capable"] is None  # not defined without segment weight
+    text = run("plan", *args, "--paper-model", "--out", str(tmp_path / "text")).output
+    assert "torques: no segment weight" in text and "% capable n/a" in text
 
 
 def test_bad_input_is_one_line_and_exit_2(tmp_path):

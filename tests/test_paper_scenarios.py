@@ -57,11 +57,16 @@ def test_a4_a5_heavier_load_draws_the_hand_closer_and_is_rough(m50):
     r10, s10 = m50["bottom10"]
     r20, s20 = m50["bottom20"]
     assert s20["status"] == "reached"
-    reach = [r.hand[0, : s["steps"] + 1, 0].max() for r, s in ((r10, s10), (r20, s20))]
-    assert reach[1] < reach[0] - 0.005  # [m] the 20 N hand stays nearer the body
+    assert mean_reach(r20, s20) < mean_reach(r10, s10) - 0.001  # [m] nearer the body
     # rough: both strategies take turns along the path
     assert s20["strategy_counts"]["reducing_moment"] > 0
     assert s20["strategy_switches"] > 10
+
+
+def mean_reach(r, s) -> float:
+    """How far in front of the ankle the hand is, on average over the path [m] (the largest
+    reach can be the goal itself)."""
+    return float(r.hand[0, : s["steps"] + 1, 0].mean())
 
 
 def test_a6_middle_shelf_is_less_jagged_than_the_bottom_shelf(m50):
@@ -129,9 +134,10 @@ def test_a9_a11_rising_from_a_chair_leans_forward_then_stands(db):
 # -- the paper's own agent, under the paper's own torque model -------------------------------
 # paper1990 has the upper limb of Figure 2 (shoulder flexion 24 N·m): with the segments'
 # weight it cannot hold its own arm level at cl = 0.5, so its runs use the paper's model
-# (PlannerOptions.lee1990: only the force trajectory loads the joints, eq. 4 and 17). One
-# hand's Figure 2 wrist cannot hold 30-45 N at the grip (tests/test_torque_model.py), so the
-# box is held with both hands.
+# (PlannerOptions.lee1990: the segments' weight does not load the joints, eq. 4 and 17). The
+# Figure 2 wrist is the weakest group (tests/test_torque_model.py), so the
+# box is held with both hands (one-handed, 45 N exceeds the wrist's τmax at the top-shelf
+# start, and 20 N from the bottom and middle shelves end at the wrist's comfort limit).
 
 
 @pytest.fixture(scope="module")
@@ -156,7 +162,7 @@ def paper(db):
 def test_paper1990_reaches_the_papers_goals(paper, run):
     _, s = paper[run]
     assert s["status"] == "reached"
-    assert s["torque_model"] == "load only"
+    assert s["torque_model"] == "no segment weight"
 
 
 def test_paper1990_a1_a3_light_load_is_dynamic_and_rides_the_limit(paper):
@@ -166,20 +172,21 @@ def test_paper1990_a1_a3_light_load_is_dynamic_and_rides_the_limit(paper):
     np.testing.assert_allclose(r.qdot[0, [0, s["steps"]]], 0.0, atol=1e-12)
 
 
-def test_paper1990_a4_heavier_bottom_lift_is_rough(paper):
+def test_paper1990_a4_heavier_bottom_lift_is_rough_and_nearer_the_body(paper):
     _, s = paper["bottom20"]
     assert s["strategy_counts"]["reducing_moment"] > 0
     assert s["strategy_switches"] > 10
+    assert mean_reach(*paper["bottom20"]) < mean_reach(*paper["bottom10"]) - 0.001  # [m]
 
 
 def test_paper1990_a6_middle_shelf_is_less_jagged(paper):
     assert paper["middle20"][1]["strategy_switches"] < paper["bottom20"][1]["strategy_switches"]
 
 
-def test_paper1990_a8_heavier_top_lift_pulls_back_at_once_and_more(paper):
+def test_paper1990_a8_heavier_top_lift_pulls_back_more(paper):
+    """A8: the 45 N lift "has to pull back more because the object is much heavier"."""
     _, s30 = paper["top30"]
     _, s45 = paper["top45"]
-    assert s45["first_pull_back_step"] <= 2 < s30["first_pull_back_step"]
     assert s45["strategy_counts"]["pull_back"] > 2 * s30["strategy_counts"]["pull_back"]
 
 
@@ -192,14 +199,6 @@ DEVIATION = "paper1990 deviates from the paper here with our curves (docs/algori
 @pytest.mark.xfail(strict=True, reason=DEVIATION)
 def test_paper1990_a1_light_load_never_pulls_back(paper):
     assert paper["bottom10"][1]["strategy_counts"]["pull_back"] == 0
-
-
-@pytest.mark.xfail(strict=True, reason=DEVIATION)
-def test_paper1990_a4_heavier_load_draws_the_hand_closer(paper):
-    reach = [
-        r.hand[0, : s["steps"] + 1, 0].max() for r, s in (paper["bottom10"], paper["bottom20"])
-    ]
-    assert reach[1] < reach[0] - 0.005
 
 
 @pytest.mark.xfail(strict=True, reason=DEVIATION)

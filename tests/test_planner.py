@@ -11,6 +11,7 @@ from sass import agent_from_spec, stack
 from sgm.figure import build_figure
 from sgm.planner import STRATEGIES, PlannerOptions, load_task, plan
 from sgm.planner.monitor import condition
+from sgm.planner.task import TaskError
 from sgm.posture import assess_posture
 
 AT, RM, PB = (STRATEGIES.index(s) for s in ("available_torque", "reducing_moment", "pull_back"))
@@ -227,3 +228,44 @@ def test_two_hands_on_one_load_stay_together(db):
     assert runs[0].ratio[0, 0, i_l] > runs[0].ratio[0, 0, i_r]  # handedness
     assert gaps[0] < 1e-9
     assert gaps[1] > 0.02  # [m]
+
+
+def test_a_stress_locked_side_locks_its_pair_under_w1(db):
+    """Two hands: the pair moves as one, so when one side is stress-locked (here the weaker
+    left wrist) neither side moves in an Available Torque step."""
+    r = plan(
+        load_task("lift-top-shelf-two-hands"),
+        agent_from_spec("paper1990", db=db),
+        PlannerOptions.lee1990(),
+        load_N=30.0,
+        pe=0.15,
+    )
+    lock = PlannerOptions().stress_lock * r.comfort_level[:, None, None]
+    locked = r.ratio[:, :-1] >= lock
+    i_r, i_l = r.joints.index("wrist_r"), r.joints.index("wrist_l")
+    either = locked[..., [i_r, i_l]].any(-1)
+    at_next = r.strategy[:, 1:] == AT
+    moved = np.abs(np.diff(r.q[..., [i_r, i_l]], axis=1)).max(-1) > 1e-12
+    assert (either & at_next).sum() > 0  # the case occurs
+    assert not np.any(either & at_next & moved)
+
+
+def test_f50_lifts_from_the_bottom_shelf(db):
+    """Regression (behaviour, not a published value): F50's lumbar is the limit from the
+    bottom-shelf start; Pull Back corrected by every other active joint lets her reach the
+    goal, where she used to abort within ten steps."""
+    r = plan(load_task("lift-bottom-shelf"), agent_from_spec("F50", db=db), load_N=20.0)
+    assert r.status[0] == "reached"
+    assert r.joints[int(r.limiting_joint[0])] == "lumbar"
+
+
+def test_hands_on_one_load_must_share_their_active_joints(db):
+    task = load_task("lift-middle-shelf-two-hands")
+    one_sided = task.with_(joints=("shoulder_r", "elbow_r", "wrist_r"))
+    with pytest.raises(TaskError, match=r"\[limits\] joints: two hands hold one load"):
+        plan(one_sided, agent_from_spec("M50", db=db))
+
+
+def test_the_paper_model_refuses_a_seated_figure(db):
+    with pytest.raises(TaskError, match="seated"):
+        plan(load_task("rise-from-chair"), agent_from_spec("M50", db=db), PlannerOptions.lee1990())

@@ -12,7 +12,7 @@ from sgm.dynamics import mass_matrix
 from sgm.figure import build_figure
 from sgm.kinematics import jacobian, point_position
 from sgm.planner import PlannerOptions, load_task, plan
-from sgm.posture import required_torques
+from sgm.posture import required_torques, seat_force
 
 RNG = np.random.default_rng(7)
 
@@ -86,7 +86,7 @@ def test_the_paper_model_is_recorded_in_the_summary(db):
     m50 = agent_from_spec("M50", db=db)
     assert plan(task, m50).summary().iloc[0]["torque_model"] == "full"
     paper = plan(task, m50, PlannerOptions.lee1990()).summary().iloc[0]
-    assert paper["torque_model"] == "load only"
+    assert paper["torque_model"] == "no segment weight"
 
 
 def test_with_segment_weight_the_figure2_shoulder_cannot_hold_its_own_arm_level(db):
@@ -101,3 +101,13 @@ def test_with_segment_weight_the_figure2_shoulder_cannot_hold_its_own_arm_level(
     assert tau > 0 and tau / tau_max > 0.5
     assert tau_max == pytest.approx(17.80 * FT_LB, rel=0.01)  # Figure 2: 17.80 ft·lb
     assert required_torques(fig.with_segment_weight(False), q, 0.0)[i] == pytest.approx(0.0)
+
+
+def test_without_segment_weight_the_seat_carries_at_most_the_load(db):
+    """The feet may push down but not pull: without the segments' weight the only weight a
+    seat can carry is the load's."""
+    fig = build_figure(agent_from_spec("F50", db=db), "seated").with_segment_weight(False)
+    q = RNG.uniform(-0.4, 0.4, (200, fig.body.n_dof))
+    force = seat_force(fig, q, 50.0, contact_m=10.0)  # every posture counts as seated
+    assert np.all((force >= 0) & (force <= 50.0 + 1e-9))
+    assert np.any(force > 1.0)  # the seat does carry some of it

@@ -104,8 +104,9 @@ def condition(
 ) -> Condition:
     """Monitor the body at posture ``q`` [rad] (..., n) under the weight ``load_N`` [N].
 
-    The required torques are static (gravity of the segments and the load through Jᵀ); the
-    rate control process adds the inertial terms in dynamic mode. A seated figure's seat
+    The required torques are static (gravity of the segments, unless ``fig.segment_weight``
+    is False, and the load through Jᵀ); the rate control process adds the inertial terms in
+    dynamic mode. A seated figure's seat
     force is solved here (:func:`sgm.posture.seat_force`) unless ``seat_N`` is given.
     """
     q = np.asarray(q, dtype=float)

@@ -103,16 +103,18 @@ class PlannerOptions:
 
     @classmethod
     def lee1990(cls, **changes) -> PlannerOptions:
-        """The paper's model: only the force trajectory loads the joints (eq. 4, 17) and the
-        figure keeps no balance (the paper's figure had none). Under it the Figure 2 agent
+        """The paper's model: the segments' weight does not load the joints, only the force
+        trajectory (and, in dynamic mode, inertia: eq. 4, 17), and the figure keeps no balance
+        (the paper's figure had none). Under it the Figure 2 agent
         ``paper1990`` can hold the §9 loads; with the segments' weight it cannot hold its own
         arm level at cl = 0.5 (docs/algorithm.md)."""
         return cls(**{"segment_weight": False, "keep_balance": False, **changes})
 
     @property
     def torque_model(self) -> str:
-        """``full`` (segments and load) or ``load only`` (the paper's eq. 4 and 17)."""
-        return "full" if self.segment_weight else "load only"
+        """``full`` (the segments' weight, the load and, in dynamic mode, inertia) or ``no
+        segment weight`` (the paper's eq. 4 and 17: the load and inertia)."""
+        return "full" if self.segment_weight else "no segment weight"
 
     def __post_init__(self) -> None:
         for name in ("stress_lock", "release", "static_share", "pull_back_clearance"):
@@ -245,6 +247,22 @@ def plan(
             raise TaskError(
                 f"{tasks[0].source}: end_effectors: unknown point {e!r} of figure {fig.name!r}"
             )
+    if not opt.segment_weight and fig.seat is not None:
+        raise TaskError(
+            f"{tasks[0].source}: figure {fig.name!r} is seated: its load is its own body "
+            "weight, which the paper's torque model (no segment weight) leaves out; plan it "
+            "with the full model (segment_weight=True, no --paper-model)"
+        )
+    if opt.pair_hands and len(effectors) > 1:
+        for t in tasks:
+            active = _active(fig, [t], np.zeros(1, dtype=int))[0]
+            for rows in _pairs(fig):
+                if len(set(active[rows])) > 1:
+                    names = ", ".join(fig.joints[i].name for i in rows)
+                    raise TaskError(
+                        f"{t.source}: [limits] joints: two hands hold one load, so {names} "
+                        "must all be active or all inactive"
+                    )
     return _run(fig, tasks, ti, effectors, opt, clock0)
 
 
@@ -261,20 +279,23 @@ def _active(fig: Figure, tasks, ti) -> np.ndarray:
     return np.array(rows, dtype=bool)[ti]
 
 
-def _pairing(fig: Figure, effectors) -> np.ndarray:
-    """The projection (n, n) that averages the increments of each left/right pair of joints
-    (same strength DOF) when two or more end effectors hold one load, so that the hands stay
-    together; the identity otherwise."""
-    n = fig.body.n_dof
-    pair = np.eye(n)
-    if len(effectors) < 2:
-        return pair
+def _pairs(fig: Figure) -> list[list[int]]:
+    """Joint indices of each left/right pair (joints of one strength DOF on the two sides)."""
     sided: dict[str, list[int]] = {}
     for i, j in enumerate(fig.joints):
         if j.side in ("left", "right"):
             sided.setdefault(j.strength_dof, []).append(i)
-    for rows in sided.values():
-        pair[np.ix_(rows, rows)] = 1.0 / len(rows)
+    return [rows for rows in sided.values() if len(rows) > 1]
+
+
+def _pairing(fig: Figure, effectors) -> np.ndarray:
+    """The projection (n, n) that averages the increments of each left/right pair of joints
+    when two or more end effectors hold one load, so that the hands stay together; the
+    identity otherwise."""
+    pair = np.eye(fig.body.n_dof)
+    if len(effectors) > 1:
+        for rows in _pairs(fig):
+            pair[np.ix_(rows, rows)] = 1.0 / len(rows)
     return pair
 
 
@@ -303,6 +324,7 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
     links = tuple(body.points[e][0] for e in effectors)
     delta = np.radians(opt.moment_delta_deg)
     pair = _pairing(fig, effectors) if opt.pair_hands else np.eye(body.n_dof)
+    paired = not np.array_equal(pair, np.eye(body.n_dof))
 
     def monitor(qq, load, **kw):
         return condition(
@@ -401,7 +423,9 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
         want_pb = in_pb | (discomfort & (pb_stall < opt.pull_back_patience))
 
         # the two goal-directed candidates, checked by a virtual displacement (one call)
-        w1 = _outward(q, available_torque(cond, gdir, active), lower, upper)
+        # a pair moves as one, so a pair with a stress-locked side is locked (A.2.2)
+        at_cond = dataclasses.replace(cond, locked=(cond.locked @ pair.T) > 0) if paired else cond
+        w1 = _outward(q, available_torque(at_cond, gdir, active), lower, upper)
         # seated, the moment to reduce is the one of rising: the weight with the seat let go
         # (the paper's force trajectory of the chair rise is the body weight, §9)
         rising = monitor(q, load, seat_N=np.zeros(b)) if fig.seat is not None else cond
@@ -593,7 +617,10 @@ def _finish(fig, tasks, ti, arr, ends: _Ends, mode, cl, pe, goal, opt, clock0) -
     comfort = ratio.max(-1)
     from sass.agent import percent_capable
 
-    pc = percent_capable(tau, resisting(arr["mean"], tau), resisting(arr["sd"], tau))
+    if opt.segment_weight:
+        pc = percent_capable(tau, resisting(arr["mean"], tau), resisting(arr["sd"], tau))
+    else:  # population strength is measured against real torques, which include the segments
+        pc = np.full(tau.shape, np.nan)
     masked = np.where(valid[..., None], ratio, -np.inf).max(axis=1)
     limiting = np.argmax(masked, axis=-1)
     names = [j.name for j in fig.joints]
@@ -607,6 +634,7 @@ def _finish(fig, tasks, ti, arr, ends: _Ends, mode, cl, pe, goal, opt, clock0) -
                 abort_step[i],
                 steps[i],
                 ratio[i, steps[i], code_joint[i]],
+                opt.keep_balance,
             )
         )
     agent_names = np.array([str(n) for n in np.atleast_1d(fig.agent.name)])
@@ -650,7 +678,7 @@ def _finish(fig, tasks, ti, arr, ends: _Ends, mode, cl, pe, goal, opt, clock0) -
         seat_height_m=np.broadcast_to(
             np.nan if fig.seat_height_m is None else fig.seat_height_m, (b,)
         ).astype(float),
-        torque_model=opt.torque_model,
+        options=opt,
         compute_time_s=time.perf_counter() - clock0,
     )
 
@@ -700,7 +728,7 @@ def _pull_back_step(fig, q, cond, active, gdir, dist, load, monitor, links, opt,
     return np.take_along_axis(qv, pick[None, :, None], 0)[0], ok
 
 
-def _reason(status, code, joint, step, steps, ratio) -> str:
+def _reason(status, code, joint, step, steps, ratio, balance: bool) -> str:
     if status == REACHED:
         return f"goal reached in {steps} steps"
     if status == STEP_LIMIT:
@@ -719,7 +747,7 @@ def _reason(status, code, joint, step, steps, ratio) -> str:
         )
     if code == BLOCKED:
         return (
-            f"no strategy advances within the cone, the balance and the comfort limit "
+            f"no strategy advances within the cone, {'the balance ' * balance}and the comfort limit "
             f"(highest ratio {ratio:.2f}, at {joint}) and pull_back is exhausted at step {step}"
         )
     return f"no progress towards the goal for many steps; limiting joint {joint} at step {step}"

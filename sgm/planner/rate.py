@@ -7,6 +7,8 @@ so that eq. 9 reads per joint
 
     τ = a(σ) σ̈ + b(σ) σ̇² + c(σ),   a = M q',  b = M q'' + C(q, q') q',  c = g(q) − Jᵀ F,
 
+(g = 0 without the figure's segment weight, the paper's eq. 4)
+
 and eq. 12-15 bound σ̈ between the largest lower and the smallest upper joint limit, A(σ, σ̇).
 A forward pass accelerates at min A (eq. 15) from rest; a backward pass at the largest
 deceleration brings the motion to rest at the goal. In static mode (heavy, slow lifts) the

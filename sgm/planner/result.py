@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pandas as pd
@@ -12,6 +14,11 @@ from .monitor import STRATEGIES
 __all__ = ["PlanResult"]
 
 STATUSES = ("reached", "aborted", "step_limit")
+
+
+def _number(x) -> float | None:
+    """A float, or None where it is not defined (NaN)."""
+    return None if np.isnan(x) else float(x)
 
 
 def _frozen(a) -> np.ndarray:
@@ -40,7 +47,8 @@ class PlanResult:
     t, q, qdot, hand, load, tau, tau_max, ratio, comfort, percent_capable, strategy
         Time [s], joint angles [rad] and rates [rad/s], hand position [m], load [N], required
         torque, τmax of the acting group [N·m], ratio, comfort (max ratio), percent capable
-        [%] and strategy, per member and point.
+        [%] and strategy, per member and point. Percent capable is NaN without segment
+        weight: population strength is measured against real torques, segments included.
     goal
         Goal position [m], (B, 3).
     limiting_joint, abort_step
@@ -50,8 +58,9 @@ class PlanResult:
         (B, S+1, n, 3), the body points' names and links, and their positions (B, S+1, p, 3).
     seat_height_m
         Height of the seat surface [m] of a seated figure, NaN otherwise, (B,).
-    torque_model
-        ``full`` (segments and load load the joints) or ``load only`` (the paper's eq. 4, 17).
+    options
+        The :class:`~sgm.planner.plan.PlannerOptions` of the plan (``options.torque_model``:
+        ``full``, or ``no segment weight``, the paper's eq. 4 and 17).
     compute_time_s
         Wall time of the whole batch [s].
     """
@@ -87,7 +96,7 @@ class PlanResult:
     points: tuple[tuple[str, int], ...]
     point_xyz: np.ndarray
     seat_height_m: np.ndarray
-    torque_model: str
+    options: Any
     compute_time_s: float
 
     def __post_init__(self) -> None:
@@ -204,7 +213,7 @@ class PlanResult:
             "pe": float(self.pe[i]),
             "comfort_level": float(self.comfort_level[i]),
             "mode": str(self.mode[i]),
-            "torque_model": self.torque_model,
+            "torque_model": self.options.torque_model,
             "steps": k,
             "duration_s": float(self.t[i, k]),
             "path_length_m": float(np.sum(np.linalg.norm(np.diff(hand, axis=0), axis=-1))),
@@ -213,7 +222,8 @@ class PlanResult:
             "strategy_counts": counts,
             "strategy_switches": switches,
             "first_pull_back_step": int(pb[0]) + 1 if len(pb) else None,
-            "min_percent_capable": float(np.min(self.percent_capable[i, : k + 1])),
+            "min_percent_capable": _number(np.min(self.percent_capable[i, : k + 1])),
             "limiting_dof": self.joints[int(self.limiting_joint[i])],
             "compute_time_s": float(self.compute_time_s),
+            "options": dataclasses.asdict(self.options),
         }
