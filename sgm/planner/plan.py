@@ -747,7 +747,8 @@ def _reason(status, code, joint, step, steps, ratio, balance: bool) -> str:
         )
     if code == BLOCKED:
         return (
-            f"no strategy advances within the cone, {'the balance ' * balance}and the comfort limit "
-            f"(highest ratio {ratio:.2f}, at {joint}) and pull_back is exhausted at step {step}"
+            f"no strategy advances within the cone, {'the balance ' * balance}and the comfort "
+            f"limit (highest ratio {ratio:.2f}, at {joint}) and pull_back is exhausted at step "
+            f"{step}"
         )
     return f"no progress towards the goal for many steps; limiting joint {joint} at step {step}"

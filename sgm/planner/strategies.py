@@ -66,7 +66,8 @@ def reducing_moment(
 
     For each joint i and each sign, τ_dθi = τ(θ ± δθ_i) (eq. 18, with the whole static
     torque: segments included, as the paper's τ_static of eq. 17 generalised to a body with
-    mass, unless ``fig.segment_weight`` is False, which is eq. 17 itself), and τ_dif,i = |τ_static,i| − |τ_dθi,i|. The sign with the larger reduction is kept:
+    mass, unless ``fig.segment_weight`` is False, which is eq. 17 itself), and
+    τ_dif,i = |τ_static,i| − |τ_dθi,i|. The sign with the larger reduction is kept:
     ``w2_i = ± τ_dif,i / max_n τ_dif,n`` (eq. 19); joints no displacement relieves get 0. All
     active joints are investigated (the paper names those proximal to the locked joint).
 
