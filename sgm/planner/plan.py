@@ -506,7 +506,7 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
         q_new = np.take_along_axis(qc, pick[None, :, None], 0)[0]
         use_pb = run & (choice == PULL_BACK)
         if use_pb.any():
-            q_pb, pb_ok = _pull_back_step(
+            q_pb, pb_ok, c_pb, pick_pb = _pull_back_step(
                 fig, q, cond, active, gdir, dist, load, monitor, links, opt, cl, pair
             )
             # Pull Back that cannot move away without losing comfort has failed here: a
@@ -524,10 +524,10 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
 
         hand_before = cond.hand
         comfort_before = cond.comfort
-        if use_pb.any():
-            cond = monitor(q_new, load)
-        else:  # the candidate monitored at q_new is the next condition: no second pass
-            cond = _pick_condition(cc, pick, run, cond)
+        # the candidate (or Pull Back variant) monitored at q_new is the next condition: no
+        # second monitor pass
+        following = _pick_condition(cc, pick, run & ~use_pb, cond)
+        cond = _pick_condition(c_pb, pick_pb, use_pb, following) if use_pb.any() else following
         moved = np.linalg.norm(cond.hand - hand_before, axis=-1)
         path_m = path_m + np.where(run, moved, 0.0)
         v = opt.static_speed_m_s * np.maximum(1.0 - np.maximum(comfort_before, cond.comfort), 0.1)
@@ -684,9 +684,9 @@ def _finish(fig, tasks, ti, arr, ends: _Ends, mode, cl, pe, goal, opt, clock0) -
 
 
 def _pull_back_step(fig, q, cond, active, gdir, dist, load, monitor, links, opt, cond_cl, pair):
-    """The Pull Back posture (eq. 20-21) that moves the hand away from the goal, and whether
-    it does so without losing comfort or while staying within cl (else Pull Back has failed
-    at this posture).
+    """The Pull Back posture (eq. 20-21) that moves the hand away from the goal, whether it
+    does so without losing comfort or while staying within cl (else Pull Back has failed at
+    this posture), and the monitored variants with the index of the one taken.
 
     Four variants are checked in one monitor call: the raw Pull Back step; the step with the
     smallest weak-joint correction that turns the hand away from the goal; that correction
@@ -718,14 +718,14 @@ def _pull_back_step(fig, q, cond, active, gdir, dist, load, monitor, links, opt,
     biggest = np.max(np.abs(variants), axis=-1, keepdims=True)
     variants = variants * np.minimum(1.0, max_joint / np.where(biggest > 0, biggest, 1.0))
     qv = np.clip(q + variants, body.lower, body.upper)
-    cv = monitor(qv, load, with_jacobian=False)
+    cv = monitor(qv, load)
     goal = cond.hand + gdir * dist[:, None]
     away = np.linalg.norm(goal - cv.hand, axis=-1) > dist + 1e-9
     score = np.where(away, cv.comfort, np.inf)
     pick = np.argmin(score, axis=0)
     after = np.take_along_axis(score, pick[None], 0)[0]
     ok = (after <= cond.comfort + 1e-12) | (after < np.asarray(cond_cl))
-    return np.take_along_axis(qv, pick[None, :, None], 0)[0], ok
+    return np.take_along_axis(qv, pick[None, :, None], 0)[0], ok, cv, pick
 
 
 def _reason(status, code, joint, step, steps, ratio, balance: bool) -> str:
