@@ -92,9 +92,11 @@ def test_a7_heavier_middle_lift_pulls_back_at_once_then_reaches(db):
     assert s["first_pull_back_step"] == 1
     assert s["status"] == "reached"
     k = s["steps"]
-    # after the pull back, a comfortable approach: the last third of the path is goal-directed
+    # after the pull back, a smooth approach: in the last third no Pull Back, and the
+    # strategy changes in fewer than one step in ten
     tail = r.strategy[0, 1 + 2 * k // 3 : k + 1]
-    assert np.mean(tail == AT) > 0.5
+    assert not np.any(tail == PB)
+    assert np.sum(tail[1:] != tail[:-1]) < 0.1 * len(tail)
 
 
 def test_a8_heavier_top_lift_pulls_back_more_and_deviates_more(m50):
@@ -168,6 +170,7 @@ def test_paper1990_reaches_the_papers_goals(paper, run):
 def test_paper1990_a1_a3_light_load_is_dynamic_and_rides_the_limit(paper):
     r, s = paper["bottom10"]
     assert s["mode"] == "dynamic"
+    assert s["strategy_counts"]["pull_back"] == 0
     assert s["max_comfort"] == pytest.approx(0.5, abs=1e-6)
     np.testing.assert_allclose(r.qdot[0, [0, s["steps"]]], 0.0, atol=1e-12)
 
@@ -183,22 +186,24 @@ def test_paper1990_a6_middle_shelf_is_less_jagged(paper):
     assert paper["middle20"][1]["strategy_switches"] < paper["bottom20"][1]["strategy_switches"]
 
 
-def test_paper1990_a8_heavier_top_lift_pulls_back_more(paper):
-    """A8: the 45 N lift "has to pull back more because the object is much heavier"."""
+def test_paper1990_a8_heavier_top_lift_pulls_back_more_and_deviates_more(paper):
+    """A8: the 45 N lift "has to pull back more because the object is much heavier ... there
+    is much shifting between strategies. The larger external force requires greater path
+    deviation"."""
     _, s30 = paper["top30"]
     _, s45 = paper["top45"]
     assert s45["strategy_counts"]["pull_back"] > 2 * s30["strategy_counts"]["pull_back"]
+    assert s45["strategy_switches"] > s30["strategy_switches"]
+    assert (
+        s45["path_length_m"] / s45["straight_line_m"]
+        > s30["path_length_m"] / s30["straight_line_m"]
+    )
 
 
 # What the paper says and paper1990 does not do with our curves (docs/algorithm.md, "What
 # the paper's results become"): strict expected failures, so the day one holds the suite says
 # so.
 DEVIATION = "paper1990 deviates from the paper here with our curves (docs/algorithm.md)"
-
-
-@pytest.mark.xfail(strict=True, reason=DEVIATION)
-def test_paper1990_a1_light_load_never_pulls_back(paper):
-    assert paper["bottom10"][1]["strategy_counts"]["pull_back"] == 0
 
 
 @pytest.mark.xfail(strict=True, reason=DEVIATION)
@@ -211,14 +216,3 @@ def test_paper1990_a7_heavier_middle_lift_pulls_back_at_once_then_reaches(paper)
     _, s = paper["middle30"]
     assert s["first_pull_back_step"] == 1
     assert s["status"] == "reached"
-
-
-@pytest.mark.xfail(strict=True, reason=DEVIATION)
-def test_paper1990_a8_heavier_top_lift_shifts_and_deviates_more(paper):
-    _, s30 = paper["top30"]
-    _, s45 = paper["top45"]
-    assert s45["strategy_switches"] > s30["strategy_switches"]
-    assert (
-        s45["path_length_m"] / s45["straight_line_m"]
-        > s30["path_length_m"] / s30["straight_line_m"]
-    )

@@ -11,8 +11,10 @@ from sass import agent_from_spec, stack
 from sgm.figure import build_figure
 from sgm.planner import STRATEGIES, PlannerOptions, load_task, plan
 from sgm.planner.monitor import condition
+from sgm.planner.path import held_increment
+from sgm.planner.strategies import reducing_moment_and_gradient
 from sgm.planner.task import TaskError
-from sgm.posture import assess_posture
+from sgm.posture import assess_posture, required_torques
 
 AT, RM, PB = (STRATEGIES.index(s) for s in ("available_torque", "reducing_moment", "pull_back"))
 
@@ -269,3 +271,33 @@ def test_hands_on_one_load_must_share_their_active_joints(db):
 def test_the_paper_model_refuses_a_seated_figure(db):
     with pytest.raises(TaskError, match="seated"):
         plan(load_task("rise-from-chair"), agent_from_spec("M50", db=db), PlannerOptions.lee1990())
+
+
+def test_the_stress_gradient_is_the_derivative_of_the_limiting_ratio(db):
+    """Reducing Moment's virtual displacements (eq. 18) also give the gradient of the most
+    stressed joint's ratio: it equals a fine central difference of |τ|/τmax (τmax held)."""
+    fig = build_figure(agent_from_spec("M50", db=db), "sagittal")
+    q = fig.posture({"knee": 20, "hip": 40, "shoulder": 60, "elbow": 30})[None]
+    c = condition(
+        fig, q, 30.0, comfort_level=np.array([0.5]), stress_lock=0.9, effectors=fig.end_effectors
+    )
+    active = np.ones((1, fig.body.n_dof), dtype=bool)
+    _, grad = reducing_moment_and_gradient(fig, q, c, active, np.radians(1.0), "limiting")
+    j = int(np.argmax(c.ratio[0]))
+    eye = 1e-6 * np.eye(fig.body.n_dof)
+    up, down = (np.abs(required_torques(fig, q + s * eye, 30.0)[:, j]) for s in (1, -1))
+    numeric = (up - down) / 2e-6 / c.tau_max[0, j]
+    np.testing.assert_allclose(grad[0], numeric, rtol=2e-3, atol=1e-4)
+
+
+def test_a_held_step_moves_the_hand_and_holds_the_ratio():
+    """held_increment: J dθ = h·d and gradient·dθ = 0 (to the damping), for random
+    redundant chains."""
+    rng = np.random.default_rng(3)
+    jac = rng.normal(size=(20, 3, 7))
+    grad = rng.normal(size=(20, 7))
+    d = rng.normal(size=(20, 3))
+    d /= np.linalg.norm(d, axis=-1, keepdims=True)
+    dq = held_increment(jac, grad, np.ones((20, 7)), d, 0.01, damping=1e-6, max_joint_step=10.0)
+    np.testing.assert_allclose(np.einsum("bij,bj->bi", jac, dq), 0.01 * d, atol=1e-8)
+    np.testing.assert_allclose(np.sum(grad * dq, -1), 0.0, atol=1e-8)

@@ -102,3 +102,39 @@ def joint_increment(
             dq = np.where(blocked.any(-1, keepdims=True), solve(np.where(blocked, 0.0, w)), dq)
     biggest = np.max(np.abs(dq), axis=-1, keepdims=True)
     return dq * np.minimum(1.0, max_joint_step / np.where(biggest > 0, biggest, 1.0))
+
+
+def _stacked(jac: np.ndarray, gradient: np.ndarray) -> np.ndarray:
+    """The hand rows (..., 3, n) with the gradient row (..., n) beneath, (..., 4, n)."""
+    shape = np.broadcast_shapes(jac.shape[:-2], gradient.shape[:-1])
+    hand = np.broadcast_to(jac, (*shape, *jac.shape[-2:]))
+    row = np.broadcast_to(gradient, (*shape, gradient.shape[-1]))[..., None, :]
+    return np.concatenate([hand, row], axis=-2)
+
+
+def held_increment(
+    jac: np.ndarray,
+    gradient: np.ndarray,
+    weight: np.ndarray,
+    direction: np.ndarray,
+    step_m,
+    damping: float = 0.02,
+    max_joint_step: float = 0.15,
+) -> np.ndarray:
+    """Joint increments dθ [rad] that move the hand ``step_m`` [m] along ``direction`` while
+    the most stressed joint's ratio is held, to first order (``gradient · dθ = 0``).
+
+    Weighted damped least squares on the hand rows of ``jac`` [m/rad] stacked with the ratio
+    ``gradient`` [1/rad] (..., n); ``weight`` (..., n) says which joints may move and how
+    freely. No joint moves more than ``max_joint_step`` [rad].
+    """
+    step = np.asarray(step_m, dtype=float)
+    step = np.broadcast_to(step, np.broadcast_shapes(step.shape, direction.shape[:-1]))
+    task = _stacked(jac, gradient)  # (..., 4, n)
+    want = np.concatenate([step[..., None] * direction, np.zeros((*step.shape, 1))], axis=-1)
+    top = np.max(np.abs(weight), axis=-1, keepdims=True)
+    dq = dls_step(
+        task, np.abs(weight) / np.where(top > 0, top, 1.0), want, np.full(step.shape, damping)
+    )
+    biggest = np.max(np.abs(dq), axis=-1, keepdims=True)
+    return dq * np.minimum(1.0, max_joint_step / np.where(biggest > 0, biggest, 1.0))

@@ -23,10 +23,10 @@ from ..ik import dls_step, solve_ik
 from ..kinematics import forward_kinematics, jacobian, point_position
 from ..posture import resisting
 from .monitor import AVAILABLE_TORQUE, PULL_BACK, REDUCING_MOMENT, Condition, condition, ratios
-from .path import angle_to, cone_half_angle, hand_direction, joint_increment
+from .path import angle_to, cone_half_angle, hand_direction, held_increment, joint_increment
 from .rate import MAX_RAD_S, dynamic_timing, static_timing
 from .result import PlanResult
-from .strategies import available_torque, pull_back, reducing_moment
+from .strategies import available_torque, pull_back, reducing_moment_and_gradient
 from .task import Task, TaskError
 
 __all__ = ["PlannerOptions", "plan"]
@@ -95,6 +95,11 @@ class PlannerOptions:
         discomfort (cl ≤ r < 1): "a path towards the goal is still possible as long as the
         maximum strength is not surpassed" (§7); discomfort is the zone of Reducing Moment
         and Pull Back (§8, Figure 4).
+    hold_stressed
+        When no candidate fits, Reducing Moment tries a last step towards the goal that holds
+        the most stressed joint's ratio to first order (its gradient from eq. 18's virtual
+        displacements): "the joint tries to avoid stress lock while trying to reach a goal"
+        (§7).
     pair_hands
         With two end effectors holding one load, each left/right pair of joints moves
         together (their increments are averaged), so the hands stay on the object; the
@@ -151,6 +156,7 @@ class PlannerOptions:
     segment_weight: bool = True
     enter_discomfort: bool = True
     pair_hands: bool = True
+    hold_stressed: bool = True
 
 
 _TASK_OVERRIDES = {
@@ -429,7 +435,9 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
         # seated, the moment to reduce is the one of rising: the weight with the seat let go
         # (the paper's force trajectory of the chair rise is the body weight, §9)
         rising = monitor(q, load, seat_N=np.zeros(b)) if fig.seat is not None else cond
-        w2 = reducing_moment(fig, q, rising, active, delta, opt.moment_measure)
+        w2, stress_gradient = reducing_moment_and_gradient(
+            fig, q, rising, active, delta, opt.moment_measure
+        )
         if fig.seat is not None:
             # until rising is comfortable, Reducing Moment keeps the pelvis on the seat:
             # joints whose move would lift the seat point are left out
@@ -478,19 +486,41 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
                 bold &= steady[2:]
             stuck_now = ~good.any(axis=0) & ~discomfort
             good[2:] = np.where(stuck_now, bold, good[2:])
-        if leaning.any():
-            lean = monitor(qc[2:], load, seat_N=np.zeros(b), with_jacobian=False)
-            eased = (
-                fits[2:] & (lean.comfort < rising.comfort - 1e-4) & (cc.comfort[2:] <= rm_limit)
+        if opt.hold_stressed and (run & ~good.any(axis=0) & ~leaning).any():
+            # no candidate fits: Reducing Moment's last resort approaches the goal while it
+            # holds the most stressed joint's ratio ("the joint tries to avoid stress lock
+            # while trying to reach a goal", §7); candidates 4 and 5, full and a third
+            h2 = h * np.array([1.0, 1.0 / 3.0])[:, None]
+            dh = held_increment(
+                cond.jac, stress_gradient, active.astype(float), gdir, h2, opt.damping, max_joint
             )
-            good[2:] = np.where(leaning, eased, good[2:])
+            qh = np.clip(q + dh @ pair.T, lower, upper)
+            ch = monitor(qh, load)
+            turn_h = angle_to(ch.hand - cond.hand, gdir)
+            good_h = (
+                (turn_h <= relaxed + slack)
+                & (np.linalg.norm(goal - ch.hand, axis=-1) < dist - 1e-6)
+                & (ch.comfort <= rm_limit)
+                & ~leaning
+            )
+            if opt.keep_balance:
+                good_h &= (ch.margin_m >= 0) | (ch.margin_m >= cond.margin_m) | (ch.seat_N > 0)
+            qc = np.concatenate([qc, qh])
+            cc = _stack_conditions(cc, ch)
+            good = np.concatenate([good, good_h])
+        if leaning.any():
+            lean = monitor(qc[2:4], load, seat_N=np.zeros(b), with_jacobian=False)
+            eased = (
+                fits[2:] & (lean.comfort < rising.comfort - 1e-4) & (cc.comfort[2:4] <= rm_limit)
+            )
+            good[2:4] = np.where(leaning, eased, good[2:4])
         pick = np.argmax(good, axis=0)  # the first good candidate, in order of preference
         # a seated body that cannot rise yet leans first (Reducing Moment before Available
         # Torque), or Available Torque would sit it back up
         lean_first = np.where(good[2], 2, np.where(good[3], 3, pick))
         pick = np.where(leaning, lean_first, pick)
         ok_at = (good[0] | good[1]) & ~(leaning & (good[2] | good[3]))
-        ok_rm = good[2] | good[3]
+        ok_rm = good[2:].any(axis=0)
         choice = np.where(ok_at, AVAILABLE_TORQUE, np.where(ok_rm, REDUCING_MOMENT, PULL_BACK))
         choice = np.where(want_pb, PULL_BACK, choice)
         exhausted = run & (choice == PULL_BACK) & (pb_stall >= opt.pull_back_patience)
@@ -562,6 +592,19 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
     arr = {k: np.moveaxis(np.array(v), 0, 1) for k, v in rec.items()}  # (B, S+1, ...)
     ends = _Ends(steps, status, code, code_joint, abort_step)
     return _finish(fig, tasks, ti, arr, ends, mode, cl, pe, goal, opt, clock0)
+
+
+def _stack_conditions(a: Condition, b: Condition) -> Condition:
+    """Two sets of candidate conditions, (k, B, ...) and (m, B, ...), as one (k + m, B, ...)."""
+
+    def cat(x, y):
+        return np.concatenate([np.asarray(x), np.asarray(y)])
+
+    out = {}
+    for f in dataclasses.fields(a):
+        x, y = getattr(a, f.name), getattr(b, f.name)
+        out[f.name] = type(x)(*map(cat, x, y)) if f.name == "strength" else cat(x, y)
+    return Condition(**out)
 
 
 def _pick_condition(cc: Condition, pick: np.ndarray, take: np.ndarray, old: Condition):
