@@ -65,11 +65,11 @@ def test_plan_writes_trajectory_summary_and_picture(tmp_path):
 def test_json_summary_and_exit_3_when_not_reached(tmp_path):
     r = run(
         "plan",
-        "lift-bottom-shelf",
+        "lift-top-shelf",
         "--agent",
         "F05",
         "--load",
-        "20N",
+        "45N",
         "--json",
         "--out",
         str(tmp_path / "o"),

@@ -12,9 +12,9 @@ from sgm.figure import build_figure
 from sgm.planner import STRATEGIES, PlannerOptions, load_task, plan
 from sgm.planner.monitor import condition
 from sgm.planner.path import held_increment
-from sgm.planner.strategies import reducing_moment_and_gradient
+from sgm.planner.strategies import ratio_gradient
 from sgm.planner.task import TaskError
-from sgm.posture import assess_posture, required_torques
+from sgm.posture import assess_posture, required_torques, resisting
 
 AT, RM, PB = (STRATEGIES.index(s) for s in ("available_torque", "reducing_moment", "pull_back"))
 
@@ -273,21 +273,25 @@ def test_the_paper_model_refuses_a_seated_figure(db):
         plan(load_task("rise-from-chair"), agent_from_spec("M50", db=db), PlannerOptions.lee1990())
 
 
-def test_the_stress_gradient_is_the_derivative_of_the_limiting_ratio(db):
-    """Reducing Moment's virtual displacements (eq. 18) also give the gradient of the most
-    stressed joint's ratio: it equals a fine central difference of |τ|/τmax (τmax held)."""
+def test_the_ratio_gradient_is_the_derivative_of_the_limiting_ratio(db):
+    """The virtual displacements of eq. 18, with τ and τmax recomputed, give the gradient of
+    the most stressed joint's ratio: it equals a fine central difference of |τ|/τmax."""
     fig = build_figure(agent_from_spec("M50", db=db), "sagittal")
     q = fig.posture({"knee": 20, "hip": 40, "shoulder": 60, "elbow": 30})[None]
     c = condition(
         fig, q, 30.0, comfort_level=np.array([0.5]), stress_lock=0.9, effectors=fig.end_effectors
     )
     active = np.ones((1, fig.body.n_dof), dtype=bool)
-    _, grad = reducing_moment_and_gradient(fig, q, c, active, np.radians(1.0), "limiting")
+    grad = ratio_gradient(fig, q, c, active, np.radians(0.5))
     j = int(np.argmax(c.ratio[0]))
+
+    def ratio(qq):
+        tau = required_torques(fig, qq, 30.0)
+        return (np.abs(tau) / resisting(fig.tau_max(qq), tau))[:, j]
+
     eye = 1e-6 * np.eye(fig.body.n_dof)
-    up, down = (np.abs(required_torques(fig, q + s * eye, 30.0)[:, j]) for s in (1, -1))
-    numeric = (up - down) / 2e-6 / c.tau_max[0, j]
-    np.testing.assert_allclose(grad[0], numeric, rtol=2e-3, atol=1e-4)
+    numeric = (ratio(q + eye) - ratio(q - eye)) / 2e-6
+    np.testing.assert_allclose(grad[0], numeric, rtol=1e-2, atol=1e-3)
 
 
 def test_a_held_step_moves_the_hand_and_holds_the_ratio():

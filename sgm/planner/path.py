@@ -120,21 +120,36 @@ def held_increment(
     step_m,
     damping: float = 0.02,
     max_joint_step: float = 0.15,
+    ratio_change=0.0,
+    q: np.ndarray | None = None,
+    limits: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """Joint increments dθ [rad] that move the hand ``step_m`` [m] along ``direction`` while
-    the most stressed joint's ratio is held, to first order (``gradient · dθ = 0``).
+    the most stressed joint's ratio changes by ``ratio_change`` [-] to first order
+    (``gradient · dθ = ratio_change``; 0 holds it).
 
     Weighted damped least squares on the hand rows of ``jac`` [m/rad] stacked with the ratio
     ``gradient`` [1/rad] (..., n); ``weight`` (..., n) says which joints may move and how
-    freely. No joint moves more than ``max_joint_step`` [rad].
+    freely. With ``q`` and ``limits`` given, joints on a limit that the step would push past
+    it are frozen and the step re-solved without them. No joint moves more than
+    ``max_joint_step`` [rad].
     """
     step = np.asarray(step_m, dtype=float)
     step = np.broadcast_to(step, np.broadcast_shapes(step.shape, direction.shape[:-1]))
-    task = _stacked(jac, gradient)  # (..., 4, n)
-    want = np.concatenate([step[..., None] * direction, np.zeros((*step.shape, 1))], axis=-1)
+    change = np.broadcast_to(np.asarray(ratio_change, dtype=float), step.shape)
+    # the ratio row scaled far above the damping, so that it holds as a constraint
+    norm = np.linalg.norm(gradient, axis=-1)
+    scale = np.where(norm > 0, 100.0 / np.where(norm > 0, norm, 1.0), 1.0)
+    task = _stacked(jac, gradient * scale[..., None])  # (..., 4, n)
+    want = np.concatenate([step[..., None] * direction, (change * scale)[..., None]], axis=-1)
     top = np.max(np.abs(weight), axis=-1, keepdims=True)
-    dq = dls_step(
-        task, np.abs(weight) / np.where(top > 0, top, 1.0), want, np.full(step.shape, damping)
-    )
+    free = np.abs(weight) / np.where(top > 0, top, 1.0)
+    lam = np.full(step.shape, damping)
+    dq = dls_step(task, free, want, lam)
+    if q is not None and limits is not None:
+        lo, hi = limits
+        blocked = ((q <= lo + 1e-9) & (dq < 0)) | ((q >= hi - 1e-9) & (dq > 0))
+        if blocked.any():
+            dq = dls_step(task, np.where(blocked, 0.0, free), want, lam)
     biggest = np.max(np.abs(dq), axis=-1, keepdims=True)
     return dq * np.minimum(1.0, max_joint_step / np.where(biggest > 0, biggest, 1.0))

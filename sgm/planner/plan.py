@@ -26,7 +26,7 @@ from .monitor import AVAILABLE_TORQUE, PULL_BACK, REDUCING_MOMENT, Condition, co
 from .path import angle_to, cone_half_angle, hand_direction, held_increment, joint_increment
 from .rate import MAX_RAD_S, dynamic_timing, static_timing
 from .result import PlanResult
-from .strategies import available_torque, pull_back, reducing_moment_and_gradient
+from .strategies import available_torque, pull_back, ratio_gradient, reducing_moment
 from .task import Task, TaskError
 
 __all__ = ["PlannerOptions", "plan"]
@@ -435,9 +435,7 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
         # seated, the moment to reduce is the one of rising: the weight with the seat let go
         # (the paper's force trajectory of the chair rise is the body weight, §9)
         rising = monitor(q, load, seat_N=np.zeros(b)) if fig.seat is not None else cond
-        w2, stress_gradient = reducing_moment_and_gradient(
-            fig, q, rising, active, delta, opt.moment_measure
-        )
+        w2 = reducing_moment(fig, q, rising, active, delta, opt.moment_measure)
         if fig.seat is not None:
             # until rising is comfortable, Reducing Moment keeps the pelvis on the seat:
             # joints whose move would lift the seat point are left out
@@ -477,22 +475,26 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
             # not move further out
             steady = (cc.margin_m >= 0) | (cc.margin_m >= cond.margin_m) | (cc.seat_N > 0)
             good &= steady
-        if opt.enter_discomfort:
-            # no comfortable step approaches the goal: Reducing Moment may step into
-            # discomfort while no joint's strength is surpassed (§7, "a path towards the goal
-            # is still possible as long as the maximum strength is not surpassed")
-            bold = fits[2:] & closer[2:] & (cc.comfort[2:] < 1.0)
-            if opt.keep_balance:
-                bold &= steady[2:]
-            stuck_now = ~good.any(axis=0) & ~discomfort
-            good[2:] = np.where(stuck_now, bold, good[2:])
         if opt.hold_stressed and (run & ~good.any(axis=0) & ~leaning).any():
             # no candidate fits: Reducing Moment's last resort approaches the goal while it
             # holds the most stressed joint's ratio ("the joint tries to avoid stress lock
             # while trying to reach a goal", §7); candidates 4 and 5, full and a third
             h2 = h * np.array([1.0, 1.0 / 3.0])[:, None]
+            # in discomfort the step also brings that ratio back towards cl
+            back = np.minimum(0.0, cl - cond.comfort) * np.array([1.0, 1.0 / 3.0])[:, None]
+            grad = ratio_gradient(fig, q, cond, active, delta)
+            # solved in the paired joints' subspace, so that pairing keeps the ratio held
             dh = held_increment(
-                cond.jac, stress_gradient, active.astype(float), gdir, h2, opt.damping, max_joint
+                cond.jac @ pair,
+                grad @ pair,
+                active.astype(float),
+                gdir,
+                h2,
+                opt.damping,
+                max_joint,
+                back,
+                q,
+                (lower, upper),
             )
             qh = np.clip(q + dh @ pair.T, lower, upper)
             ch = monitor(qh, load)
@@ -508,6 +510,15 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
             qc = np.concatenate([qc, qh])
             cc = _stack_conditions(cc, ch)
             good = np.concatenate([good, good_h])
+        if opt.enter_discomfort:
+            # no comfortable step approaches the goal: Reducing Moment may step into
+            # discomfort while no joint's strength is surpassed (§7, "a path towards the goal
+            # is still possible as long as the maximum strength is not surpassed")
+            bold = fits[2:] & closer[2:] & (cc.comfort[2:4] < 1.0)
+            if opt.keep_balance:
+                bold &= steady[2:]
+            stuck_now = ~good.any(axis=0) & ~discomfort
+            good[2:4] = np.where(stuck_now, bold, good[2:4])
         if leaning.any():
             lean = monitor(qc[2:4], load, seat_N=np.zeros(b), with_jacobian=False)
             eased = (

@@ -13,7 +13,7 @@ from ..figure import Figure
 from ..posture import required_torques, resisting
 from .monitor import Condition
 
-__all__ = ["available_torque", "pull_back", "reducing_moment", "reducing_moment_and_gradient"]
+__all__ = ["available_torque", "pull_back", "ratio_gradient", "reducing_moment"]
 
 
 def _unit_max(x: np.ndarray) -> np.ndarray:
@@ -74,44 +74,44 @@ def reducing_moment(
     ``measure="limiting"`` instead scores each displacement by how much it lowers the ratio
     of the most stressed joint (the moment of the stress-locked joint, reduced by any joint).
     """
-    w, _ = reducing_moment_and_gradient(fig, q, cond, active, delta_rad, measure)
-    return w
-
-
-def reducing_moment_and_gradient(
-    fig: Figure,
-    q: np.ndarray,
-    cond: Condition,
-    active: np.ndarray,
-    delta_rad: float,
-    measure: str = "own",
-) -> tuple[np.ndarray, np.ndarray]:
-    """w2 (:func:`reducing_moment`) and, from the same virtual displacements, the gradient
-    [1/rad] (..., n) of the most stressed active joint's ratio |τ|/τmax (τmax held; central
-    differences, one-sided at a joint limit)."""
-    if measure not in ("own", "limiting"):
-        raise ValueError(f"reducing-moment measure {measure!r}; expected 'own' or 'limiting'")
     delta = np.full(q.shape, delta_rad)
     pq = _perturbed(q, delta, fig.body.lower, fig.body.upper)  # (2, n, ..., n)
     tau = required_torques(fig, pq, cond.load_N, cond.seat_N)
-    worst = np.argmax(np.where(active, cond.ratio, -1.0), axis=-1)  # most stressed active
-    pick = np.broadcast_to(worst[None, None, ..., None], (*tau.shape[:-1], 1))
-    t_worst = np.take_along_axis(tau, pick, -1)[..., 0]  # (2, n, ...)
-    now = np.take_along_axis(cond.tau, worst[..., None], -1)[..., 0]
-    tmax = np.take_along_axis(cond.tau_max, worst[..., None], -1)[..., 0]
-    relief = np.moveaxis((np.abs(now) - np.abs(t_worst)) / np.maximum(tmax, 1e-9), 1, -1)
-    moved = np.diagonal(pq - q, axis1=1, axis2=-1)  # (2, ..., n): +δ and −δ, as clipped
-    span = moved[0] - moved[1]
-    gradient = np.where(span > 0, (relief[1] - relief[0]) / np.where(span > 0, span, 1.0), 0.0)
     if measure == "own":
         own = np.diagonal(np.moveaxis(tau, 1, -2), axis1=-2, axis2=-1)  # (2, ..., n)
         dif = np.abs(cond.tau) - np.abs(own)
+    elif measure == "limiting":
+        worst = np.argmax(np.where(active, cond.ratio, -1.0), axis=-1)  # most stressed active
+        pick = np.broadcast_to(worst[None, None, ..., None], (*tau.shape[:-1], 1))
+        t_worst = np.take_along_axis(tau, pick, -1)[..., 0]  # (2, n, ...)
+        now = np.take_along_axis(cond.tau, worst[..., None], -1)[..., 0]
+        tmax = np.take_along_axis(cond.tau_max, worst[..., None], -1)[..., 0]
+        dif = np.moveaxis((np.abs(now) - np.abs(t_worst)) / np.maximum(tmax, 1e-9), 1, -1)
     else:
-        dif = relief
+        raise ValueError(f"reducing-moment measure {measure!r}; expected 'own' or 'limiting'")
     best = np.argmax(dif, axis=0)  # 0: +δ, 1: −δ
     size = np.max(dif, axis=0)
     w = np.where(best == 0, 1.0, -1.0) * np.maximum(size, 0.0)
-    return _unit_max(np.where(active, w, 0.0)), np.where(active, gradient, 0.0)
+    return _unit_max(np.where(active, w, 0.0))
+
+
+def ratio_gradient(
+    fig: Figure, q: np.ndarray, cond: Condition, active: np.ndarray, delta_rad: float
+) -> np.ndarray:
+    """Gradient [1/rad] (..., n) of the most stressed active joint's ratio r = |τ|/τmax, by
+    the virtual displacements ±δθ_i of eq. 18 with both τ and τmax recomputed (central
+    differences; one-sided at a joint limit); inactive joints get 0."""
+    delta = np.full(q.shape, delta_rad)
+    pq = _perturbed(q, delta, fig.body.lower, fig.body.upper)  # (2, n, ..., n)
+    tau = required_torques(fig, pq, cond.load_N, cond.seat_N)
+    r = np.abs(tau) / np.maximum(resisting(fig.tau_max(pq), tau), 1e-9)
+    worst = np.argmax(np.where(active, cond.ratio, -1.0), axis=-1)  # most stressed active
+    pick = np.broadcast_to(worst[None, None, ..., None], (*r.shape[:-1], 1))
+    r_worst = np.moveaxis(np.take_along_axis(r, pick, -1)[..., 0], 1, -1)  # (2, ..., n)
+    moved = np.diagonal(pq - q, axis1=1, axis2=-1)  # (2, ..., n): +δ and −δ, as clipped
+    span = moved[0] - moved[1]
+    grad = np.where(span > 0, (r_worst[0] - r_worst[1]) / np.where(span > 0, span, 1.0), 0.0)
+    return np.where(active, grad, 0.0)
 
 
 def pull_back(
