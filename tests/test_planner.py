@@ -13,7 +13,7 @@ from sgm.planner import STRATEGIES, PlannerOptions, load_task, plan
 from sgm.planner.monitor import condition
 from sgm.planner.path import held_increment
 from sgm.planner.strategies import ratio_gradient
-from sgm.planner.task import TaskError
+from sgm.planner.task import LoadTrajectory, TaskError
 from sgm.posture import assess_posture, required_torques, resisting
 
 AT, RM, PB = (STRATEGIES.index(s) for s in ("available_torque", "reducing_moment", "pull_back"))
@@ -230,6 +230,13 @@ def test_two_hands_on_one_load_stay_together(db):
     assert runs[0].ratio[0, 0, i_l] > runs[0].ratio[0, 0, i_r]  # handedness
     assert gaps[0] < 1e-9
     assert gaps[1] > 0.02  # [m]
+    # at 30 N the plan takes held Reducing Moment steps; the grips stay together through them
+    r30 = plan(task, agent, PlannerOptions.lee1990(), load_N=30.0, pe=0.15)
+    names = [p for p, _ in r30.points]
+    k = int(r30.steps[0])
+    right, left = (r30.point_xyz[0, : k + 1, names.index(g)] for g in ("grip_r", "grip_l"))
+    assert r30.status[0] == "reached"
+    assert np.abs(right - left)[:, [0, 2]].max() < 1e-9
 
 
 def test_a_stress_locked_side_locks_its_pair_under_w1(db):
@@ -277,12 +284,13 @@ def test_the_ratio_gradient_is_the_derivative_of_the_limiting_ratio(db):
     """The virtual displacements of eq. 18, with τ and τmax recomputed, give the gradient of
     the most stressed joint's ratio: it equals a fine central difference of |τ|/τmax."""
     fig = build_figure(agent_from_spec("M50", db=db), "sagittal")
-    q = fig.posture({"knee": 20, "hip": 40, "shoulder": 60, "elbow": 30})[None]
+    q = fig.posture({"knee": 60, "hip": 90, "lumbar": 30, "shoulder": 30, "elbow": 30})[None]
     c = condition(
         fig, q, 30.0, comfort_level=np.array([0.5]), stress_lock=0.9, effectors=fig.end_effectors
     )
     active = np.ones((1, fig.body.n_dof), dtype=bool)
     grad = ratio_gradient(fig, q, c, active, np.radians(0.5))
+    assert fig.dofs[int(np.argmax(c.ratio[0]))] == "ankle"  # whose τmax varies with its angle
     j = int(np.argmax(c.ratio[0]))
 
     def ratio(qq):
@@ -292,6 +300,9 @@ def test_the_ratio_gradient_is_the_derivative_of_the_limiting_ratio(db):
     eye = 1e-6 * np.eye(fig.body.n_dof)
     numeric = (ratio(q + eye) - ratio(q - eye)) / 2e-6
     np.testing.assert_allclose(grad[0], numeric, rtol=1e-2, atol=1e-3)
+    tau = required_torques(fig, q, 30.0)[0, j]
+    held = (np.abs(required_torques(fig, q + eye, 30.0)[:, j]) - abs(tau)) / 1e-6
+    assert abs(held[0] / c.tau_max[0, j] - numeric[0]) > 0.05 * abs(numeric[0])  # τmax matters
 
 
 def test_a_held_step_moves_the_hand_and_holds_the_ratio():
@@ -305,3 +316,58 @@ def test_a_held_step_moves_the_hand_and_holds_the_ratio():
     dq = held_increment(jac, grad, np.ones((20, 7)), d, 0.01, damping=1e-6, max_joint_step=10.0)
     np.testing.assert_allclose(np.einsum("bij,bj->bi", jac, dq), 0.01 * d, atol=1e-8)
     np.testing.assert_allclose(np.sum(grad * dq, -1), 0.0, atol=1e-8)
+    # at the planner's damping the ratio row still holds as a constraint, and a change is met
+    dq = held_increment(jac, grad, np.ones((20, 7)), d, 0.01, 0.02, 10.0, ratio_change=-0.003)
+    np.testing.assert_allclose(np.sum(grad * dq, -1), -0.003, atol=2e-5)
+
+
+def test_a_held_step_freezes_a_pair_at_a_limit():
+    """Joints 0 and 1 are a left/right pair; joint 0 sits on its lower limit. A step that
+    would push it past the limit leaves the whole pair still, and the rest still move the
+    hand as planned."""
+    rng = np.random.default_rng(4)
+    jac, grad = rng.normal(size=(3, 6)), rng.normal(size=6)
+    jac[:, 1] = jac[:, 0]  # a pair moves the hand alike
+    pair = np.eye(6)
+    pair[np.ix_([0, 1], [0, 1])] = 0.5
+    q, lo, hi = np.zeros(6), np.full(6, -1.0), np.full(6, 1.0)
+    d = np.array([0.0, 0.0, 1.0])
+    free = held_increment(jac @ pair, grad @ pair, np.ones(6), d, 0.01, 1e-6, 10.0)
+    lo[0] = 0.0 if free[0] < 0 else lo[0]
+    hi[0] = 0.0 if free[0] > 0 else hi[0]
+    dq = held_increment(
+        jac @ pair, grad @ pair, np.ones(6), d, 0.01, 1e-6, 10.0, 0.0, q, (lo, hi), pair
+    )
+    np.testing.assert_allclose((dq @ pair.T)[:2], 0.0, atol=1e-12)
+    np.testing.assert_allclose(jac @ (dq @ pair.T), 0.01 * d, atol=1e-8)
+
+
+def test_hold_stressed_smooths_a_stressed_lift(db):
+    """Behaviour, measured (not a published value): F50 lifting 30 N from the middle shelf
+    takes a shorter, less jagged path to the goal with the held Reducing Moment step than
+    without it, and both keep the comfort limit in every Available Torque step."""
+    task = load_task("lift-middle-shelf")
+    f50 = agent_from_spec("F50", db=db)
+    runs = [
+        plan(task, f50, PlannerOptions(hold_stressed=on), load_N=30.0, pe=0.15)
+        for on in (True, False)
+    ]
+    held, plain = (r.summary().iloc[0] for r in runs)
+    assert held["status"] == plain["status"] == "reached"
+    assert held["path_length_m"] < 0.8 * plain["path_length_m"]
+    assert held["strategy_switches"] < plain["strategy_switches"]
+    for r in runs:
+        at = r.strategy[0] == AT
+        assert np.all(r.comfort[0][at] <= 0.5 + 1e-9)
+
+
+def test_available_torque_keeps_the_comfort_limit_under_a_load_over_height(db):
+    """A load that grows with the hand's height is checked at each candidate's own hand, so
+    no Available Torque step exceeds cl (the monitor's comfort after the step)."""
+    task = load_task("lift-bottom-shelf").with_(
+        load=LoadTrajectory("linear", (0.0,), over="height_m", slope=40.0), mode="static"
+    )
+    r = plan(task, agent_from_spec("M50", db=db))
+    at = r.strategy[0] == AT
+    assert at.sum() > 10
+    assert np.all(r.comfort[0][at] <= r.comfort_level[0] + 1e-9)

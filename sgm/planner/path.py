@@ -63,6 +63,14 @@ def hand_direction(jac: np.ndarray, w: np.ndarray, goal_dir: np.ndarray, half_an
     return np.where(np.asarray(relax)[..., None], free, coned), length
 
 
+def _blocked(q, dq, lo, hi, pair=None) -> np.ndarray:
+    """Joints on a limit that ``dq`` (as ``pair`` projects it) would push past it; with a
+    pair projection, every joint of a pair with a blocked member."""
+    moved = dq if pair is None else dq @ pair.T
+    blocked = ((q <= lo + 1e-9) & (moved < 0)) | ((q >= hi - 1e-9) & (moved > 0))
+    return blocked if pair is None else (blocked.astype(float) @ pair) > 0
+
+
 def joint_increment(
     jac: np.ndarray,
     w: np.ndarray,
@@ -72,6 +80,7 @@ def joint_increment(
     max_joint_step: float = 0.15,
     q: np.ndarray | None = None,
     limits: tuple[np.ndarray, np.ndarray] | None = None,
+    pair: np.ndarray | None = None,
 ) -> np.ndarray:
     """Joint increments dθ [rad] that move the hand ``step_m`` [m] along ``direction``.
 
@@ -79,8 +88,9 @@ def joint_increment(
     the smallest correction, weighted by |w|, that turns J dθ onto the planned direction
     (damped least squares, :func:`sgm.ik.dls_step`). Joints with w = 0 (stress-locked,
     inactive) do not move; with ``q`` and ``limits`` given, joints on a limit that the step
-    would push past it are frozen and the step re-solved without them. No joint moves more
-    than ``max_joint_step`` [rad] in one step.
+    would push past it are frozen and the step re-solved without them (with a ``pair``
+    projection (n, n), the whole pair of a frozen joint). No joint moves more than
+    ``max_joint_step`` [rad] in one step.
     """
     step = np.asarray(step_m, dtype=float)
     lam = np.full(step.shape, damping)
@@ -97,7 +107,7 @@ def joint_increment(
     dq = solve(w)
     if q is not None and limits is not None:
         lo, hi = limits
-        blocked = ((q <= lo + 1e-9) & (dq < 0)) | ((q >= hi - 1e-9) & (dq > 0))
+        blocked = _blocked(q, dq, lo, hi, pair)
         if blocked.any():
             dq = np.where(blocked.any(-1, keepdims=True), solve(np.where(blocked, 0.0, w)), dq)
     biggest = np.max(np.abs(dq), axis=-1, keepdims=True)
@@ -123,6 +133,7 @@ def held_increment(
     ratio_change=0.0,
     q: np.ndarray | None = None,
     limits: tuple[np.ndarray, np.ndarray] | None = None,
+    pair: np.ndarray | None = None,
 ) -> np.ndarray:
     """Joint increments dθ [rad] that move the hand ``step_m`` [m] along ``direction`` while
     the most stressed joint's ratio changes by ``ratio_change`` [-] to first order
@@ -131,8 +142,8 @@ def held_increment(
     Weighted damped least squares on the hand rows of ``jac`` [m/rad] stacked with the ratio
     ``gradient`` [1/rad] (..., n); ``weight`` (..., n) says which joints may move and how
     freely. With ``q`` and ``limits`` given, joints on a limit that the step would push past
-    it are frozen and the step re-solved without them. No joint moves more than
-    ``max_joint_step`` [rad].
+    it are frozen (with ``pair``, their whole pair) and the step re-solved without them. No
+    joint moves more than ``max_joint_step`` [rad].
     """
     step = np.asarray(step_m, dtype=float)
     step = np.broadcast_to(step, np.broadcast_shapes(step.shape, direction.shape[:-1]))
@@ -148,7 +159,7 @@ def held_increment(
     dq = dls_step(task, free, want, lam)
     if q is not None and limits is not None:
         lo, hi = limits
-        blocked = ((q <= lo + 1e-9) & (dq < 0)) | ((q >= hi - 1e-9) & (dq > 0))
+        blocked = _blocked(q, dq, lo, hi, pair)
         if blocked.any():
             dq = dls_step(task, np.where(blocked, 0.0, free), want, lam)
     biggest = np.max(np.abs(dq), axis=-1, keepdims=True)

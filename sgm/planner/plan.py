@@ -97,8 +97,9 @@ class PlannerOptions:
         and Pull Back (§8, Figure 4).
     hold_stressed
         When no candidate fits, Reducing Moment tries a last step towards the goal that holds
-        the most stressed joint's ratio to first order (its gradient from eq. 18's virtual
-        displacements): "the joint tries to avoid stress lock while trying to reach a goal"
+        the most stressed active joint's ratio to first order (in discomfort, brings it back
+        towards cl); the gradient comes from eq. 18's virtual displacements with τ and τmax
+        recomputed: "the joint tries to avoid stress lock while trying to reach a goal"
         (§7).
     pair_hands
         With two end effectors holding one load, each left/right pair of joints moves
@@ -344,6 +345,16 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
             **kw,
         )
 
+    def monitor_at(qs):
+        """The monitor at candidate postures (k, B, n), each under the load at its own hand
+        (a load over time at the step's start)."""
+        c = monitor(qs, load)
+        if not varying:
+            return c
+        moved = np.linalg.norm(c.hand - cond.hand, axis=-1)
+        at_hand = [_load(tasks, ti, c.hand[j], path_m + moved[j], clock) for j in range(len(qs))]
+        return monitor(qs, np.stack(at_hand))
+
     status = np.full(b, RUNNING)
     code = np.zeros(b, dtype=int)
     code_joint = np.zeros(b, dtype=int)
@@ -457,11 +468,11 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
         )
         w4, d4 = np.repeat(np.stack([w1, w2]), 2, axis=0), np.repeat(d, 2, axis=0)
         h4 = h * np.array([1.0, 1.0 / 3.0, 1.0, 1.0 / 3.0])[:, None]
-        dq = joint_increment(cond.jac, w4, d4, h4, opt.damping, max_joint, q, (lower, upper))
+        dq = joint_increment(cond.jac, w4, d4, h4, opt.damping, max_joint, q, (lower, upper), pair)
         lengths = np.repeat(length, 2, axis=0)
         cones = np.repeat(np.where(free, np.pi, np.stack([half, relaxed])), 2, axis=0)
         qc = np.clip(q + dq @ pair.T, lower, upper)  # (4, B, n): AT, AT/3, RM, RM/3
-        cc = monitor(qc, load)
+        cc = monitor_at(qc)
         closer = np.linalg.norm(goal - cc.hand, axis=-1) < dist - 1e-6
         # the realised hand motion (not only its linear prediction) must stay in the cone
         turn = angle_to(cc.hand - cond.hand, gdir)
@@ -475,13 +486,16 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
             # not move further out
             steady = (cc.margin_m >= 0) | (cc.margin_m >= cond.margin_m) | (cc.seat_N > 0)
             good &= steady
-        if opt.hold_stressed and (run & ~good.any(axis=0) & ~leaning).any():
+        need_held = run & ~good.any(axis=0) & ~leaning & ~(cond.seat_N > 0)
+        if opt.hold_stressed and need_held.any():
             # no candidate fits: Reducing Moment's last resort approaches the goal while it
             # holds the most stressed joint's ratio ("the joint tries to avoid stress lock
             # while trying to reach a goal", §7); candidates 4 and 5, full and a third
             h2 = h * np.array([1.0, 1.0 / 3.0])[:, None]
             # in discomfort the step also brings that ratio back towards cl
-            back = np.minimum(0.0, cl - cond.comfort) * np.array([1.0, 1.0 / 3.0])[:, None]
+            worst = np.argmax(np.where(active, cond.ratio, -1.0), axis=-1)
+            r_worst = np.take_along_axis(cond.ratio, worst[:, None], -1)[:, 0]
+            back = np.minimum(0.0, cl - r_worst) * np.array([1.0, 1.0 / 3.0])[:, None]
             grad = ratio_gradient(fig, q, cond, active, delta)
             # solved in the paired joints' subspace, so that pairing keeps the ratio held
             dh = held_increment(
@@ -495,15 +509,16 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
                 back,
                 q,
                 (lower, upper),
+                pair,
             )
             qh = np.clip(q + dh @ pair.T, lower, upper)
-            ch = monitor(qh, load)
+            ch = monitor_at(qh)
             turn_h = angle_to(ch.hand - cond.hand, gdir)
             good_h = (
                 (turn_h <= relaxed + slack)
                 & (np.linalg.norm(goal - ch.hand, axis=-1) < dist - 1e-6)
                 & (ch.comfort <= rm_limit)
-                & ~leaning
+                & need_held
             )
             if opt.keep_balance:
                 good_h &= (ch.margin_m >= 0) | (ch.margin_m >= cond.margin_m) | (ch.seat_N > 0)
