@@ -210,33 +210,30 @@ def test_reducing_moment_enters_discomfort_only_from_comfort(db, batch):
     assert entered_any > 0  # the case occurs
 
 
+def grip_gap(r) -> float:
+    """The largest x or z distance [m] between the two grips over member 0's path."""
+    names = [p for p, _ in r.points]
+    k = int(r.steps[0])
+    right, left = (r.point_xyz[0, : k + 1, names.index(g)] for g in ("grip_r", "grip_l"))
+    return float(np.abs(right - left)[:, [0, 2]].max())
+
+
 def test_two_hands_on_one_load_stay_together(db):
     """With pair_hands the left and right arm joints move together, so the grips keep the
     same x and z (they differ only across the body, in y) while the stronger right side and
-    weaker left side have different ratios; without it they drift apart."""
+    weaker left side have different ratios; without it they drift apart. At 30 N the plan
+    takes held Reducing Moment steps, and the grips stay together through them too."""
     task = load_task("lift-top-shelf-two-hands")
     agent = agent_from_spec("paper1990", db=db)
-    runs = [
-        plan(task, agent, PlannerOptions.lee1990(pair_hands=on), load_N=45.0, pe=0.15)
-        for on in (True, False)
-    ]
-    gaps = []
-    for r in runs:
-        names = [p for p, _ in r.points]
-        k = int(r.steps[0])
-        right, left = (r.point_xyz[0, : k + 1, names.index(g)] for g in ("grip_r", "grip_l"))
-        gaps.append(np.abs(right - left)[:, [0, 2]].max())
-    i_r, i_l = runs[0].joints.index("wrist_r"), runs[0].joints.index("wrist_l")
-    assert runs[0].ratio[0, 0, i_l] > runs[0].ratio[0, 0, i_r]  # handedness
-    assert gaps[0] < 1e-9
-    assert gaps[1] > 0.02  # [m]
-    # at 30 N the plan takes held Reducing Moment steps; the grips stay together through them
-    r30 = plan(task, agent, PlannerOptions.lee1990(), load_N=30.0, pe=0.15)
-    names = [p for p, _ in r30.points]
-    k = int(r30.steps[0])
-    right, left = (r30.point_xyz[0, : k + 1, names.index(g)] for g in ("grip_r", "grip_l"))
+    paired, unpaired, r30 = (
+        plan(task, agent, PlannerOptions.lee1990(pair_hands=on), load_N=load, pe=0.15)
+        for on, load in ((True, 45.0), (False, 45.0), (True, 30.0))
+    )
+    i_r, i_l = paired.joints.index("wrist_r"), paired.joints.index("wrist_l")
+    assert paired.ratio[0, 0, i_l] > paired.ratio[0, 0, i_r]  # handedness
+    assert grip_gap(paired) < 1e-9 and grip_gap(r30) < 1e-9
+    assert grip_gap(unpaired) > 0.02  # [m]
     assert r30.status[0] == "reached"
-    assert np.abs(right - left)[:, [0, 2]].max() < 1e-9
 
 
 def test_a_stress_locked_side_locks_its_pair_under_w1(db):
