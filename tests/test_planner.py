@@ -143,7 +143,7 @@ def test_auto_mode_follows_the_load(db):
     assert light.mode[0] == "dynamic" and heavy.mode[0] == "static"
 
 
-@settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(
     sex=st.sampled_from(["female", "male"]),
     pct=st.floats(2, 98),
@@ -152,12 +152,19 @@ def test_auto_mode_follows_the_load(db):
     cl=st.floats(0.1, 1.0),
     goal_x=st.floats(0.0, 0.4),
     goal_z=st.floats(0.3, 1.1),
+    hands=st.sampled_from([1, 2]),
+    paper=st.booleans(),
 )
-def test_every_plan_ends_within_its_step_cap(db, sex, pct, load, pe, cl, goal_x, goal_z):
-    """Termination, proven over random agents, loads, goals, pe and cl: every plan returns a
-    status and a reason within the cap, with finite numbers only."""
+def test_every_plan_ends_within_its_step_cap(
+    db, sex, pct, load, pe, cl, goal_x, goal_z, hands, paper
+):
+    """Termination, proven over random agents, loads, goals, pe and cl, one or two hands,
+    either torque model: every plan returns a status and a reason within the cap, with
+    finite numbers only."""
     task = load_task("lift-middle-shelf").with_(goal=(goal_x, goal_z), max_steps=40)
-    r = plan(task, agent_from_spec(f"{sex}:{pct}", db=db), load_N=load, pe=pe, comfort=cl)
+    options = PlannerOptions.lee1990() if paper else PlannerOptions()
+    agent = agent_from_spec(f"{sex}:{pct}", db=db)
+    r = plan(task, agent, options, load_N=load, pe=pe, comfort=cl, hands=hands)
     assert r.status[0] in ("reached", "aborted", "step_limit")
     assert r.steps[0] <= 40 and r.reason[0]
     for name in ("t", "q", "tau", "tau_max", "ratio", "comfort", "hand"):
