@@ -63,6 +63,13 @@ def hand_direction(jac: np.ndarray, w: np.ndarray, goal_dir: np.ndarray, half_an
     return np.where(np.asarray(relax)[..., None], free, coned), length
 
 
+def cap_step(dq: np.ndarray, max_joint_step: float) -> np.ndarray:
+    """``dq`` [rad] (..., n) scaled down, direction kept, so that no joint moves more than
+    ``max_joint_step`` [rad]."""
+    biggest = np.max(np.abs(dq), axis=-1, keepdims=True)
+    return dq * np.minimum(1.0, max_joint_step / np.where(biggest > 0, biggest, 1.0))
+
+
 def _blocked(q, dq, lo, hi, pair=None) -> np.ndarray:
     """Joints on a limit that ``dq`` (as ``pair`` projects it) would push past it; with a
     pair projection, every joint of a pair with a blocked member."""
@@ -110,8 +117,7 @@ def joint_increment(
         blocked = _blocked(q, dq, lo, hi, pair)
         if blocked.any():
             dq = np.where(blocked.any(-1, keepdims=True), solve(np.where(blocked, 0.0, w)), dq)
-    biggest = np.max(np.abs(dq), axis=-1, keepdims=True)
-    return dq * np.minimum(1.0, max_joint_step / np.where(biggest > 0, biggest, 1.0))
+    return cap_step(dq, max_joint_step)
 
 
 def _stacked(jac: np.ndarray, gradient: np.ndarray) -> np.ndarray:
@@ -162,5 +168,4 @@ def held_increment(
         blocked = _blocked(q, dq, lo, hi, pair)
         if blocked.any():
             dq = dls_step(task, np.where(blocked, 0.0, free), want, lam)
-    biggest = np.max(np.abs(dq), axis=-1, keepdims=True)
-    return dq * np.minimum(1.0, max_joint_step / np.where(biggest > 0, biggest, 1.0))
+    return cap_step(dq, max_joint_step)

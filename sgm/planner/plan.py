@@ -23,10 +23,24 @@ from ..ik import dls_step, solve_ik
 from ..kinematics import forward_kinematics, jacobian, point_position
 from ..posture import resisting
 from .monitor import AVAILABLE_TORQUE, PULL_BACK, REDUCING_MOMENT, Condition, condition, ratios
-from .path import angle_to, cone_half_angle, hand_direction, held_increment, joint_increment
+from .path import (
+    angle_to,
+    cap_step,
+    cone_half_angle,
+    hand_direction,
+    held_increment,
+    joint_increment,
+)
 from .rate import MAX_RAD_S, dynamic_timing, static_timing
 from .result import PlanResult
-from .strategies import available_torque, pull_back, ratio_gradient, reducing_moment
+from .strategies import (
+    available_torque,
+    most_stressed,
+    pull_back,
+    ratio_gradient,
+    reducing_moment,
+    virtual_displacements,
+)
 from .task import Task, TaskError
 
 __all__ = ["PlannerOptions", "plan"]
@@ -348,11 +362,11 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
     def monitor_at(qs):
         """The monitor at candidate postures (k, B, n), each under the load at its own hand
         (a load over time at the step's start)."""
-        c = monitor(qs, load)
         if not varying:
-            return c
-        moved = np.linalg.norm(c.hand - cond.hand, axis=-1)
-        at_hand = [_load(tasks, ti, c.hand[j], path_m + moved[j], clock) for j in range(len(qs))]
+            return monitor(qs, load)
+        hands = np.mean([point_position(body, qs, e) for e in effectors], axis=0)
+        moved = np.linalg.norm(hands - cond.hand, axis=-1)
+        at_hand = [_load(tasks, ti, hands[j], path_m + moved[j], clock) for j in range(len(qs))]
         return monitor(qs, np.stack(at_hand))
 
     status = np.full(b, RUNNING)
@@ -446,7 +460,10 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
         # seated, the moment to reduce is the one of rising: the weight with the seat let go
         # (the paper's force trajectory of the chair rise is the body weight, §9)
         rising = monitor(q, load, seat_N=np.zeros(b)) if fig.seat is not None else cond
-        w2 = reducing_moment(fig, q, rising, active, delta, opt.moment_measure)
+        # eq. 18's virtual displacements, shared by Reducing Moment and the held step (which
+        # is only tried where no seat carries, so that rising's torques are the body's)
+        displaced = virtual_displacements(fig, q, rising, delta)
+        w2 = reducing_moment(fig, q, rising, active, delta, opt.moment_measure, displaced)
         if fig.seat is not None:
             # until rising is comfortable, Reducing Moment keeps the pelvis on the seat:
             # joints whose move would lift the seat point are left out
@@ -482,9 +499,7 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
             fits & closer & (cc.comfort <= np.stack([cl - 1e-12, cl - 1e-12, rm_limit, rm_limit]))
         )
         if opt.keep_balance:
-            # the centre of mass stays over the feet (or the seat carries), or at least does
-            # not move further out
-            steady = (cc.margin_m >= 0) | (cc.margin_m >= cond.margin_m) | (cc.seat_N > 0)
+            steady = _steady(cc, cond)
             good &= steady
         need_held = run & ~good.any(axis=0) & ~leaning & ~(cond.seat_N > 0)
         if opt.hold_stressed and need_held.any():
@@ -493,10 +508,10 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
             # while trying to reach a goal", §7); candidates 4 and 5, full and a third
             h2 = h * np.array([1.0, 1.0 / 3.0])[:, None]
             # in discomfort the step also brings that ratio back towards cl
-            worst = np.argmax(np.where(active, cond.ratio, -1.0), axis=-1)
+            worst = most_stressed(cond, active)
             r_worst = np.take_along_axis(cond.ratio, worst[:, None], -1)[:, 0]
             back = np.minimum(0.0, cl - r_worst) * np.array([1.0, 1.0 / 3.0])[:, None]
-            grad = ratio_gradient(fig, q, cond, active, delta)
+            grad = ratio_gradient(fig, q, cond, active, delta, displaced)
             # solved in the paired joints' subspace, so that pairing keeps the ratio held
             dh = held_increment(
                 cond.jac @ pair,
@@ -521,7 +536,7 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
                 & need_held
             )
             if opt.keep_balance:
-                good_h &= (ch.margin_m >= 0) | (ch.margin_m >= cond.margin_m) | (ch.seat_N > 0)
+                good_h &= _steady(ch, cond)
             qc = np.concatenate([qc, qh])
             cc = _stack_conditions(cc, ch)
             good = np.concatenate([good, good_h])
@@ -620,35 +635,37 @@ def _run(fig: Figure, tasks, ti, effectors, opt: PlannerOptions, clock0: float) 
     return _finish(fig, tasks, ti, arr, ends, mode, cl, pe, goal, opt, clock0)
 
 
-def _stack_conditions(a: Condition, b: Condition) -> Condition:
-    """Two sets of candidate conditions, (k, B, ...) and (m, B, ...), as one (k + m, B, ...)."""
-
-    def cat(x, y):
-        return np.concatenate([np.asarray(x), np.asarray(y)])
-
+def _map_conditions(fn, *conds: Condition) -> Condition:
+    """A condition whose every array is ``fn`` of the same arrays of ``conds``."""
     out = {}
-    for f in dataclasses.fields(a):
-        x, y = getattr(a, f.name), getattr(b, f.name)
-        out[f.name] = type(x)(*map(cat, x, y)) if f.name == "strength" else cat(x, y)
+    for f in dataclasses.fields(Condition):
+        values = [getattr(c, f.name) for c in conds]
+        strength = f.name == "strength"
+        out[f.name] = type(values[0])(*map(fn, *values)) if strength else fn(*values)
     return Condition(**out)
 
 
-def _pick_condition(cc: Condition, pick: np.ndarray, take: np.ndarray, old: Condition):
-    """Member i's condition: candidate ``pick[i]`` of ``cc`` (4, B, ...) where ``take[i]``,
-    else ``old``'s."""
+def _stack_conditions(a: Condition, b: Condition) -> Condition:
+    """Two sets of candidate conditions, (k, B, ...) and (m, B, ...), as one (k + m, B, ...)."""
+    return _map_conditions(lambda x, y: np.concatenate([np.asarray(x), np.asarray(y)]), a, b)
 
+
+def _pick_condition(cc: Condition, pick: np.ndarray, take: np.ndarray, old: Condition):
+    """Member i's condition: candidate ``pick[i]`` of ``cc`` (k, B, ...) where ``take[i]``,
+    else ``old``'s."""
     members = np.arange(len(pick))
 
     def one(v, o):
         chosen = np.asarray(v)[pick, members]
         return np.where(take.reshape((-1,) + (1,) * (chosen.ndim - 1)), chosen, o)
 
-    fields = {f.name: getattr(cc, f.name) for f in dataclasses.fields(cc)}
-    out = {
-        k: (type(v)(*map(one, v, getattr(old, k))) if k == "strength" else one(v, getattr(old, k)))
-        for k, v in fields.items()
-    }
-    return Condition(**out)
+    return _map_conditions(one, cc, old)
+
+
+def _steady(c: Condition, now: Condition) -> np.ndarray:
+    """Balance kept: the centre of mass stays over the feet (or the seat carries), or at
+    least does not move further out than ``now``."""
+    return (c.margin_m >= 0) | (c.margin_m >= now.margin_m) | (c.seat_N > 0)
 
 
 class _Ends(NamedTuple):
@@ -772,7 +789,7 @@ def _pull_back_step(fig, q, cond, active, gdir, dist, load, monitor, links, opt,
     towards = np.sum(dx * gdir, -1) + opt.pull_back_clearance * np.linalg.norm(dx, axis=-1)
     fix = np.where((towards > 0)[:, None], -towards[:, None] * gdir, 0.0)
     lam = np.full(b, opt.damping)
-    worst = np.argmax(np.where(active, cond.ratio, -1.0), axis=-1)
+    worst = most_stressed(cond, active)
     stressed = np.arange(q.shape[-1]) == worst[:, None]
     others = weak & ~stressed
     variants = np.stack(
@@ -784,8 +801,7 @@ def _pull_back_step(fig, q, cond, active, gdir, dist, load, monitor, links, opt,
         ]
     )
     variants = variants @ pair.T
-    biggest = np.max(np.abs(variants), axis=-1, keepdims=True)
-    variants = variants * np.minimum(1.0, max_joint / np.where(biggest > 0, biggest, 1.0))
+    variants = cap_step(variants, max_joint)
     qv = np.clip(q + variants, body.lower, body.upper)
     cv = monitor(qv, load)
     goal = cond.hand + gdir * dist[:, None]

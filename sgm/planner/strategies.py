@@ -13,7 +13,14 @@ from ..figure import Figure
 from ..posture import required_torques, resisting
 from .monitor import Condition
 
-__all__ = ["available_torque", "pull_back", "ratio_gradient", "reducing_moment"]
+__all__ = [
+    "available_torque",
+    "most_stressed",
+    "pull_back",
+    "ratio_gradient",
+    "reducing_moment",
+    "virtual_displacements",
+]
 
 
 def _unit_max(x: np.ndarray) -> np.ndarray:
@@ -54,6 +61,21 @@ def _perturbed(q: np.ndarray, delta: np.ndarray, lower, upper) -> np.ndarray:
     return np.moveaxis(np.stack([plus, minus]), -2, 1)
 
 
+def most_stressed(cond: Condition, active: np.ndarray) -> np.ndarray:
+    """Index of the active joint with the highest ratio, (...)."""
+    return np.argmax(np.where(active, cond.ratio, -1.0), axis=-1)
+
+
+def virtual_displacements(
+    fig: Figure, q: np.ndarray, cond: Condition, delta_rad: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """The virtual displacements of eq. 18: postures (2, n, ..., n) with joint i moved by
+    ±δ [rad] (clipped to its limits) and their static torques [N·m] (2, n, ..., n) under the
+    condition's load and seat force."""
+    pq = _perturbed(q, np.full(q.shape, delta_rad), fig.body.lower, fig.body.upper)
+    return pq, required_torques(fig, pq, cond.load_N, cond.seat_N)
+
+
 def reducing_moment(
     fig: Figure,
     q: np.ndarray,
@@ -61,6 +83,7 @@ def reducing_moment(
     active: np.ndarray,
     delta_rad: float,
     measure: str = "own",
+    displaced: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """w2 (eq. 17-19): move the joints whose own moment a small displacement reduces most.
 
@@ -73,15 +96,14 @@ def reducing_moment(
 
     ``measure="limiting"`` instead scores each displacement by how much it lowers the ratio
     of the most stressed joint (the moment of the stress-locked joint, reduced by any joint).
+    ``displaced``, :func:`virtual_displacements` at this posture, saves computing them.
     """
-    delta = np.full(q.shape, delta_rad)
-    pq = _perturbed(q, delta, fig.body.lower, fig.body.upper)  # (2, n, ..., n)
-    tau = required_torques(fig, pq, cond.load_N, cond.seat_N)
+    _, tau = displaced or virtual_displacements(fig, q, cond, delta_rad)
     if measure == "own":
         own = np.diagonal(np.moveaxis(tau, 1, -2), axis1=-2, axis2=-1)  # (2, ..., n)
         dif = np.abs(cond.tau) - np.abs(own)
     elif measure == "limiting":
-        worst = np.argmax(np.where(active, cond.ratio, -1.0), axis=-1)  # most stressed active
+        worst = most_stressed(cond, active)
         pick = np.broadcast_to(worst[None, None, ..., None], (*tau.shape[:-1], 1))
         t_worst = np.take_along_axis(tau, pick, -1)[..., 0]  # (2, n, ...)
         now = np.take_along_axis(cond.tau, worst[..., None], -1)[..., 0]
@@ -96,16 +118,20 @@ def reducing_moment(
 
 
 def ratio_gradient(
-    fig: Figure, q: np.ndarray, cond: Condition, active: np.ndarray, delta_rad: float
+    fig: Figure,
+    q: np.ndarray,
+    cond: Condition,
+    active: np.ndarray,
+    delta_rad: float,
+    displaced: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> np.ndarray:
     """Gradient [1/rad] (..., n) of the most stressed active joint's ratio r = |τ|/τmax, by
     the virtual displacements ±δθ_i of eq. 18 with both τ and τmax recomputed (central
-    differences; one-sided at a joint limit); inactive joints get 0."""
-    delta = np.full(q.shape, delta_rad)
-    pq = _perturbed(q, delta, fig.body.lower, fig.body.upper)  # (2, n, ..., n)
-    tau = required_torques(fig, pq, cond.load_N, cond.seat_N)
+    differences; one-sided at a joint limit); inactive joints get 0. ``displaced``, as for
+    :func:`reducing_moment`, saves computing the displacements again."""
+    pq, tau = displaced or virtual_displacements(fig, q, cond, delta_rad)
     r = np.abs(tau) / np.maximum(resisting(fig.tau_max(pq), tau), 1e-9)
-    worst = np.argmax(np.where(active, cond.ratio, -1.0), axis=-1)  # most stressed active
+    worst = most_stressed(cond, active)
     pick = np.broadcast_to(worst[None, None, ..., None], (*r.shape[:-1], 1))
     r_worst = np.moveaxis(np.take_along_axis(r, pick, -1)[..., 0], 1, -1)  # (2, ..., n)
     moved = np.diagonal(pq - q, axis1=1, axis2=-1)  # (2, ..., n): +δ and −δ, as clipped
