@@ -21,8 +21,8 @@ RM = STRATEGIES.index("reducing_moment")
 AT = STRATEGIES.index("available_torque")
 
 
-def lift(db, spec, task, load, pe):
-    r = plan(load_task(task), agent_from_spec(spec, db=db), load_N=load, pe=pe)
+def lift(db, spec, task, load, pe, options=None):
+    r = plan(load_task(task), agent_from_spec(spec, db=db), options, load_N=load, pe=pe)
     return r, r.summary().iloc[0]
 
 
@@ -152,12 +152,8 @@ def paper(db):
         "top30": ("lift-top-shelf-two-hands", 30, 0.15),
         "top45": ("lift-top-shelf-two-hands", 45, 0.15),
     }
-    agent = agent_from_spec("paper1990", db=db)
-    out = {}
-    for k, (task, load, pe) in runs.items():
-        r = plan(load_task(task), agent, PlannerOptions.lee1990(), load_N=load, pe=pe)
-        out[k] = (r, r.summary().iloc[0])
-    return out
+    paper_model = PlannerOptions.lee1990()
+    return {k: lift(db, "paper1990", *v, paper_model) for k, v in runs.items()}
 
 
 @pytest.mark.parametrize("run", ["bottom10", "bottom20", "middle20", "top30", "top45"])
