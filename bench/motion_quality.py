@@ -62,7 +62,10 @@ def report(m: pd.DataFrame) -> None:
     print(f"  head behind heel: max {shelf['head_behind_heel_m'].max():.2f} m")
     chair = m[m["task"] == "rise-from-chair"]
     if len(chair):
-        cols = ["agent", "status", "end_knee_deg", "end_hip_deg", "duration_s", "max_comfort"]
+        cols = [
+            "agent", "status", "end_knee_deg", "end_hip_deg", "end_trunk_lean_deg",
+            "seat_off_margin_m", "duration_s", "max_comfort",
+        ]  # fmt: skip
         print("chair rise:\n" + chair[cols].round(2).to_string(index=False))
 
 

@@ -44,8 +44,8 @@ SUBJECT = "male:50,stature=1.96,mass=78.2"
 FIGURE = "sagittal"
 #: Joints compared: the measured wrist is missing (LaiUhlrich2022 has no wrist_flex).
 JOINTS = ("ankle", "knee", "hip", "lumbar", "shoulder", "elbow")
-#: Rising needs the knees near 0.6-0.8 of τmax, so the rise is planned at cl 0.8, as the
-#: shipped chair rise is (data/tasks/rise-from-chair.toml).
+#: Rising from the bottom of a squat needs the knees near 0.6-0.8 of τmax, so the rise is
+#: planned at cl 0.8 (a choice; the shipped chair rise, with its feet drawn back, runs at 0.5).
 COMFORT = 0.8
 N_POINTS = 101
 METHODS = ("planner", "paper_rules", "min_jerk")

@@ -16,6 +16,7 @@ __all__ = [
     "longest_step_s",
     "motion_measures",
     "reversals_per_m",
+    "seat_off_margin_m",
     "trunk_lean_deg",
 ]
 
@@ -69,6 +70,35 @@ def longest_step_s(r) -> np.ndarray:
     return np.where(r.valid[:, 1:], dt, 0.0).max(axis=1, initial=0.0)
 
 
+def seat_off_margin_m(r) -> np.ndarray:
+    """How far the centre of mass lies inside the base of support at seat-off [m] (B,).
+
+    Seat-off is the first point at which the seat carries no weight (the feet carry it
+    all); the margin is the distance of the centre of mass from the nearer edge of the feet,
+    heel or toe (negative: outside). A body that rises statically must have its centre of
+    mass over the feet there, or it falls back onto the seat.
+
+    Parameters
+    ----------
+    r
+        A :class:`~sgm.planner.result.PlanResult`.
+
+    Returns
+    -------
+    numpy.ndarray
+        The margin [m] per member; NaN for a figure without a seat and for a member that
+        never leaves the seat.
+    """
+    out = np.full(len(r), np.nan)
+    if r.figure.seat is None:
+        return out
+    off = r.valid & (r.seat_N <= 0.0)
+    left = off.any(axis=1)
+    first = np.argmax(off, axis=1)
+    members = np.arange(len(r))
+    return np.where(left, r.balance_margin_m[members, first], out)
+
+
 def motion_measures(r) -> pd.DataFrame:
     """One row per member: the measures a biomechanist checks.
 
@@ -114,6 +144,7 @@ def motion_measures(r) -> pd.DataFrame:
         "head_behind_heel_m": np.maximum(
             (heel[:, None] - _masked(head_x, valid, np.inf)).max(axis=1), 0.0
         ),
+        "seat_off_margin_m": seat_off_margin_m(r),
         "start_comfort": r.comfort[:, 0],
         "max_comfort": _masked(r.comfort, valid, -np.inf).max(axis=1),
     }

@@ -14,7 +14,7 @@ import pandas as pd
 import pytest
 
 from sass import agent_from_spec, stack
-from sgm.measures import motion_measures, reversals_per_m, trunk_lean_deg
+from sgm.measures import motion_measures, reversals_per_m, seat_off_margin_m, trunk_lean_deg
 from sgm.planner import PlannerOptions, Reason, load_task, plan
 
 SHELVES = [
@@ -224,3 +224,29 @@ def test_no_goal_directed_step_leans_the_trunk_past_the_limit(db):
     back = fig.posture({"hip": -12})[None, None]
     assert upright(Ctx, back, lean(hip=-20))[0, 0]  # leaning back less than now
     assert not upright(Ctx, back, lean(hip=-8))[0, 0]
+
+
+def test_the_seat_off_margin_is_the_balance_margin_where_the_seat_lets_go(db):
+    """seat_off_margin_m: the centre of mass's margin inside the feet at the first point the
+    seat carries nothing; NaN for a standing figure and for a body that stays seated."""
+    r = plan("rise-from-chair", agent_from_spec("M50", db=db))
+    k = int(r.steps[0])
+    off = int(np.argmax(r.seat_N[0, : k + 1] <= 0))
+    assert 0 < off < k and np.all(r.seat_N[0, :off] > 0)
+    assert seat_off_margin_m(r)[0] == r.balance_margin_m[0, off]
+    seated = plan("rise-from-chair", agent_from_spec("M50", db=db), max_steps=2)
+    assert np.isnan(seat_off_margin_m(seated)[0])
+    assert np.isnan(seat_off_margin_m(plan("lift-middle-shelf", "M50", max_steps=1))[0])
+
+
+def test_the_chair_rise_at_cl_05_ends_standing_with_the_com_over_the_feet(db):
+    """Issue 14: at the paper's cl = 0.5 the chair rise ends standing (knee and hip within
+    10° of upright) with the centre of mass at least 2 cm inside the base of support at
+    seat-off; the feet drawn back let F05 and F50 rise too (rise-from-chair.toml)."""
+    agents = stack([agent_from_spec(a, db=db) for a in ("F05", "F50", "M50", "M95")])
+    r = plan("rise-from-chair", agents)
+    m = motion_measures(r)
+    assert (r.comfort_level == 0.5).all() and (m["status"] == "reached").all()
+    assert (m["max_comfort"] <= 0.5 + 1e-9).all()
+    assert (m[["end_knee_deg", "end_hip_deg"]].abs() <= 10.0).all().all()
+    assert (m["seat_off_margin_m"] >= 0.02).all()

@@ -48,6 +48,19 @@ def test_goal_in_stature_units_scales_with_the_body():
     np.testing.assert_allclose(g[:, 1], [-0.2, -0.25])  # a sagittal goal keeps the hand's y
 
 
+def test_a_standing_goal_is_the_effector_of_the_upright_body():
+    """frame = "standing": the chair rise's goal is the suprasternale of the agent standing
+    upright (§9: "the position of his upper torso when standing"), plus the offset [m]."""
+    t = load_task("rise-from-chair")
+    assert t.goal_frame == "standing" and t.goal == (0.0, 0.0)
+    standing = np.array([[0.01, 0.0, 1.44], [0.0, 0.0, 1.25]])
+    np.testing.assert_allclose(t.goal_m([1.76, 1.52], [0.0, 0.0], standing), standing)
+    g = t.with_(goal=(0.02, -0.01)).goal_m([1.76], [0.1], standing[:1])
+    np.testing.assert_allclose(g, [[0.03, 0.1, 1.43]])  # a sagittal goal keeps the hand's y
+    with pytest.raises(TaskError, match="standing position"):
+        t.goal_m([1.76], [0.0])
+
+
 @pytest.mark.parametrize(
     "old, new, field",
     [

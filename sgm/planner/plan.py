@@ -294,10 +294,13 @@ def _setup(fig: Figure, tasks, ti, effectors, opt: PlannerOptions):
     tol = _per_task(tasks, ti, "tolerance_m")
     pair = _pairing(fig, effectors) if opt.pair_hands else np.eye(body.n_dof)
     hand0 = np.mean([point_position(body, q, e) for e in effectors], axis=0)
+    # where the effectors are when the body stands upright (a goal in the standing frame)
+    upright = np.zeros_like(q)
+    standing = np.mean([point_position(body, upright, e) for e in effectors], axis=0)
     goal = np.zeros((b, 3))
     for i, t in enumerate(tasks):
         m = ti == i
-        goal[m] = t.goal_m(np.atleast_1d(fig.agent.stature)[m], hand0[m, 1])
+        goal[m] = t.goal_m(np.atleast_1d(fig.agent.stature)[m], hand0[m, 1], standing[m])
     zeros = np.zeros(b)
     load = load_at(tasks, ti, hand0, zeros, zeros)
     mode = np.array([t.mode for t in (tasks[i] for i in ti)])

@@ -26,7 +26,7 @@ __all__ = ["LoadTrajectory", "Task", "TaskError", "load_task", "shipped_tasks", 
 
 LOAD_KINDS = ("constant", "table", "linear")
 LOAD_OVER = ("height_m", "path_m", "time_s")
-GOAL_FRAMES = ("floor", "stature")
+GOAL_FRAMES = ("floor", "stature", "standing")
 MODES = ("auto", "static", "dynamic")
 GOAL_BOUND = 10.0  # [m] or statures: far beyond any reach, so no goal overflows the arithmetic
 TWO_HANDED = {"sagittal": "sagittal-two-hands"}
@@ -183,7 +183,10 @@ class Task:
         stays in its own plane, ``[x, z]`` (y is the hand's). Metres in the figure's frame
         (origin on the floor below the ankle, x anterior, z up), or, with
         ``goal_frame = "stature"``, fractions of the agent's stature (so one task fits every
-        body size). The goal is at or above the floor (z ≥ 0).
+        body size), or, with ``goal_frame = "standing"``, an offset [m] from where the end
+        effector is when the agent stands upright (every joint at 0: the chair rise's goal,
+        "the position of his upper torso when standing", §9). The goal is at or above the
+        floor (z ≥ 0; a standing offset may be negative).
     end_effectors
         Points whose mean is moved; empty means the figure's own end effectors.
     load
@@ -269,9 +272,11 @@ class Task:
             )
         return TWO_HANDED[self.figure]
 
-    def goal_m(self, stature_m, hand_y_m) -> np.ndarray:
+    def goal_m(self, stature_m, hand_y_m, standing_m=None) -> np.ndarray:
         """Goal position [m], (..., 3), for agents of stature ``stature_m`` [m] whose hand
-        starts at lateral position ``hand_y_m`` [m] (used by a two-value goal)."""
+        starts at lateral position ``hand_y_m`` [m] (used by a two-value goal) and whose end
+        effector is at ``standing_m`` [m] (..., 3) when standing upright (needed by the
+        ``standing`` frame only)."""
         stature = np.asarray(stature_m, dtype=float)
         goal = np.asarray(self.goal, dtype=float)
         scale = (
@@ -281,8 +286,17 @@ class Task:
             out = np.stack(
                 np.broadcast_arrays(scale[..., 0] * goal[0], hand_y_m, scale[..., 0] * goal[1]), -1
             )
-            return out.astype(float)
-        return scale * goal
+            out = out.astype(float)
+        else:
+            out = scale * goal
+        if self.goal_frame == "standing":
+            if standing_m is None:
+                raise TaskError(f"{self.source}: a standing goal needs the standing position")
+            standing = np.array(standing_m, dtype=float)
+            if len(goal) == 2:
+                standing[..., 1] = 0.0  # a sagittal goal keeps the hand's y
+            out = out + standing
+        return out
 
     def check_figure(self, figures: Sequence[str]) -> None:
         """Refuse a figure name the database does not have (``figures``: its names)."""
@@ -374,7 +388,7 @@ def _check_fields(t: Task) -> None:
             "finite numbers [x, y, z] or [x, z] (sagittal)",
             "goal",
         )
-    if goal[-1] < 0:
+    if goal[-1] < 0 and t.goal_frame != "standing":
         raise _bad(
             t, "[goal] position", list(goal), "a goal at or above the floor (z ≥ 0)", "goal"
         )
