@@ -112,54 +112,61 @@ def _smooth(slope: np.ndarray, weight: np.ndarray, window: int) -> np.ndarray:
     return np.where((weight > 0)[..., None], avg, 0.0)
 
 
-def _u_bounds(a, b, c, lo, hi, x):
-    """Bounds of σ̈ over the joints at σ̇² = x, and whether the torques fit at all."""
-    rest_lo, rest_hi = lo - c - b * x[..., None], hi - c - b * x[..., None]
+def _lines(a, b, c, lo, hi):
+    """The bounds of σ̈ at a point as lines in x = σ̇²: σ̈ ≥ p + q·x and σ̈ ≤ r + s·x per joint
+    (..., n) (unbounded where a ≈ 0), and the largest x at which those joints' torques
+    c + b·x still fit (..., ), from τ = a·σ̈ + b·x + c within [lo, hi]."""
     small = np.abs(a) < 1e-9
     safe = np.where(small, 1.0, a)
-    up = np.where(a > 0, rest_hi, rest_lo) / safe
-    down = np.where(a > 0, rest_lo, rest_hi) / safe
-    u_hi = np.min(np.where(small, np.inf, up), axis=-1)
-    u_lo = np.max(np.where(small, -np.inf, down), axis=-1)
-    fits = np.all(~small | ((rest_lo <= 1e-9) & (rest_hi >= -1e-9)), axis=-1)
-    return u_lo, u_hi, fits & (u_lo <= u_hi)
+    slope = np.where(small, 0.0, -b / safe)
+    r = np.where(small, np.inf, (np.where(a > 0, hi, lo) - c) / safe)
+    p = np.where(small, -np.inf, (np.where(a > 0, lo, hi) - c) / safe)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        fit = np.where(b > 0, (hi - c + 1e-9) / b, np.where(b < 0, (lo - c - 1e-9) / b, np.inf))
+    return p, slope, r, slope, np.min(np.where(small, fit, np.inf), axis=-1)
 
 
-def _controlled(a, b, c, lo, hi, dsig, iterations: int = 30, speed_cap=MAX_RAD_S):
+def _controlled(a, b, c, lo, hi, dsig, speed_cap=MAX_RAD_S):
     """Time-optimal σ̇² = x and σ̈ = u at every point, from rest to rest (TOPP by
     reachability: Pham & Pham 2018, "A new approach to time-optimal path parameterization
     based on reachability analysis", IEEE T-RO 34(3)).
 
-    Backward, the largest x at point k from which the path can still be brought to rest is
-    found by bisection (the set of such x is an interval containing 0, because standing
-    still, u = 0, always fits the widened limits). Forward, each point takes the largest
-    σ̈ that its own joint limits allow and that keeps the next point controllable, so every
-    point's torques a·u + b·x + c respect τc at that point.
+    Backward, the largest x at point k from which the path can still be brought to rest: every
+    bound of σ̈ (the joints', and the step's into the next point's controllable set) is a
+    line in x, so the x at which σ̈'s interval closes is the smallest crossing of a lower
+    bound rising above an upper one, in closed form (the set of such x is an interval
+    containing 0, because standing still, u = 0, always fits the widened limits), with no
+    bisection. Forward, each point takes the largest σ̈ that its own joint limits
+    allow and that keeps the next point controllable, so every point's torques a·u + b·x + c
+    respect τc at that point.
     """
     n_pts = a.shape[0]
     mvc_x = np.broadcast_to(np.asarray(speed_cap, dtype=float) ** 2, a.shape[:-1])
     reach = np.zeros(a.shape[:-1])  # largest controllable x per point; 0 at the last
 
-    def feasible(k, x, nxt):
-        u_lo, u_hi, fits = _u_bounds(a[k], b[k], c[k], lo[k], hi[k], x)
-        two = 2.0 * dsig[k]
-        step_lo = np.where(two > 0, -x / np.where(two > 0, two, 1.0), -np.inf)
-        step_hi = np.where(two > 0, (nxt - x) / np.where(two > 0, two, 1.0), np.inf)
-        still = (two > 0) | (x <= nxt + 1e-12)  # a zero-length segment keeps x
-        return fits & still & (np.maximum(u_lo, step_lo) <= np.minimum(u_hi, step_hi))
-
     for k in range(n_pts - 2, -1, -1):
-        x_lo, x_hi = np.zeros(a.shape[1:-1]), mvc_x[k].copy()
-        top = feasible(k, x_hi, reach[k + 1])
-        for _ in range(iterations):
-            mid = 0.5 * (x_lo + x_hi)
-            ok = feasible(k, mid, reach[k + 1])
-            x_lo, x_hi = np.where(ok, mid, x_lo), np.where(ok, x_hi, mid)
-        reach[k] = np.where(top, mvc_x[k], x_lo)
+        p, q, r, s, x_max = _lines(a[k], b[k], c[k], lo[k], hi[k])
+        two = 2.0 * dsig[k]
+        moving = two > 0
+        inv = np.where(moving, 1.0 / np.where(moving, two, 1.0), 0.0)
+        # the step's own bounds: x + 2Δσ·u stays in [0, reach] (a zero-length step keeps x)
+        p = np.concatenate([p, np.where(moving, 0.0, -np.inf)[..., None]], -1)
+        q = np.concatenate([q, -inv[..., None]], -1)
+        r = np.concatenate([r, np.where(moving, reach[k + 1] * inv, np.inf)[..., None]], -1)
+        s = np.concatenate([s, -inv[..., None]], -1)
+        x_max = np.minimum(x_max, np.where(moving, np.inf, reach[k + 1]))
+        # lower bound m against upper bound n: p_m + q_m x ≤ r_n + s_n x
+        rise = q[..., :, None] - s[..., None, :]
+        with np.errstate(invalid="ignore"):
+            gap = r[..., None, :] - p[..., :, None]  # ≥ 0: x = 0 fits
+            cross = np.where(rise > 1e-15, gap / np.where(rise > 1e-15, rise, 1.0), np.inf)
+        x_max = np.minimum(x_max, np.min(cross, axis=(-2, -1)))
+        reach[k] = np.clip(x_max, 0.0, mvc_x[k])
     x = np.zeros(a.shape[:-1])
     u = np.zeros(a.shape[:-1])
     for k in range(n_pts - 1):
-        u_hi = _u_bounds(a[k], b[k], c[k], lo[k], hi[k], x[k])[1]
+        p, q, r, s, _ = _lines(a[k], b[k], c[k], lo[k], hi[k])
+        u_hi = np.min(r + s * x[k][..., None], axis=-1)
         two = 2.0 * dsig[k]
         cap = (reach[k + 1] - x[k]) / np.where(two > 0, two, 1.0)
         uk = np.maximum(np.minimum(u_hi, cap), -x[k] / np.where(two > 0, two, 1.0))
@@ -346,9 +353,7 @@ def _smooth_optimal_profile(terms: PathTerms, level, strength, cap) -> tuple[np.
     lo = np.where(terms.c < lo, terms.c - DISCOMFORT_MARGIN * strength[..., 0], lo)
     hi = np.where(terms.c > hi, terms.c + DISCOMFORT_MARGIN * strength[..., 1], hi)
     dsig_t = np.moveaxis(terms.dsig, -1, 0)  # (K, B)
-    # 20 bisections resolve σ̇² to 1e-6 of the cap's square: ample for a profile that is
-    # averaged and scaled after (the paper's dynamic mode keeps 30)
-    x = _controlled(terms.a, terms.b, terms.c, lo, hi, dsig_t, iterations=20, speed_cap=cap)[0]
+    x = _controlled(terms.a, terms.b, terms.c, lo, hi, dsig_t, speed_cap=cap)[0]
     optimum = np.sqrt(x)
     # the discrete optimum may stop at a point inside the path (and creep on from there); the
     # motion never stops inside, its speed is floored, and the scaling below makes it fit
