@@ -81,6 +81,21 @@ def test_a_heavier_load_is_held_closer(db, task, light, heavy):
     assert reach[1] < reach[0] - 0.025
 
 
+def test_a_heavier_top_lift_pulls_back_more_and_deviates_more(db):
+    """§9 on Figure A8 under the default: 45 N from the top shelf "has to pull back more
+    because the object is much heavier" than 30 N, and "the larger external force requires
+    greater path deviation". M50 needs Pull Back only at 45 N (14 steps against 0 when this
+    was written); M95 is strong enough to need none at either load, but its path deviates
+    more too."""
+    task = load_task("lift-top-shelf")
+    agents = stack([agent_from_spec(a, db=db) for a in ("M50", "M95")])
+    light, heavy = (plan(task, agents, load_N=w).summary() for w in (30.0, 45.0))
+    assert (light["status"] == "reached").all() and (heavy["status"] == "reached").all()
+    assert heavy["pull_back_steps"][0] > light["pull_back_steps"][0]
+    ratio = [s["path_length_m"] / s["straight_line_m"] for s in (light, heavy)]
+    assert (ratio[1] > ratio[0]).all()
+
+
 @pytest.mark.parametrize("options", [PlannerOptions(), PlannerOptions.paper_rules()])
 def test_a_start_beyond_tau_max_is_aborted_at_step_0(db, options):
     """§6.3: a joint at its maximum strength cannot go on. 200 N in one hand at the middle
