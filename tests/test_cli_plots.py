@@ -147,3 +147,17 @@ def test_plan_path_figure_lines(planned):
     np.testing.assert_allclose(np.column_stack(hand[-1].get_data())[1], v.hand[v.steps, [0, 2]])
     used = {to_hex(STRATEGY_COLOURS[str(s)]) for s in v.strategy[1 : v.steps + 1]}
     assert {to_hex(line.get_color()) for line in hand} == used
+
+
+def test_the_legend_names_the_end_effector(db):
+    """A lift's path is the hand's; the chair rise's is the upper trunk's (its end effector),
+    and the legend says so."""
+    from sgm.planner import plan
+    from sgm.report.paths import path_figure
+
+    m50 = agent_from_spec("M50", db=db)
+    for task, word in (("rise-from-chair", "upper trunk"), ("lift-top-shelf", "hand")):
+        r = plan(task, m50)
+        labels = [t.get_text() for t in path_figure(r, 0).axes[0].get_legend().get_texts()]
+        strategies = [t for t in labels if ":" in t]
+        assert strategies and all(t.startswith(f"{word}: ") for t in strategies), labels

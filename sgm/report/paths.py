@@ -36,6 +36,14 @@ LABELS = {
 }
 
 
+def effector_label(end_effectors) -> str:
+    """``hand`` for grips, else the end effector's name in words (``upper trunk``)."""
+    names = tuple(end_effectors)
+    if not names or any(n.startswith("grip") for n in names):
+        return "hand"
+    return names[0].replace("_", " ")
+
+
 @dataclass(frozen=True, eq=False)
 class PathView:
     """What a path drawing needs of one motion: a plan's member, a saved plan, or a measured
@@ -55,6 +63,9 @@ class PathView:
         The goal (3,) [m], or None.
     seat_height_m
         Height of the seat surface [m], NaN without a seat.
+    effector
+        What the path is of, for the legend: ``hand``, or the end effector's name (the chair
+        rise's ``upper trunk``).
     """
 
     joint_xyz: np.ndarray
@@ -65,6 +76,7 @@ class PathView:
     strategy: np.ndarray | None = None
     goal: np.ndarray | None = None
     seat_height_m: float = float("nan")
+    effector: str = "hand"
 
     @property
     def steps(self) -> int:
@@ -85,6 +97,7 @@ class PathView:
             names,
             r.goal[i],
             float(r.seat_height_m[i]),
+            effector_label(r.figure.end_effectors),
         )
 
     @classmethod
@@ -114,6 +127,7 @@ class PathView:
             None if strategy is None else np.asarray(strategy),
             goal,
             seat,
+            effector_label(fig.end_effectors),
         )
 
 
@@ -275,11 +289,11 @@ def path_figure(
         handles.append(Line2D([], [], color=colour, lw=1.6, ls="-", label=label))
     _frame(ax, [v, *(o for o, _ in compare)])
     if v.strategy is None:
-        handles.append(Line2D([], [], color=MEASURED_COLOUR, lw=2, label="hand path"))
+        handles.append(Line2D([], [], color=MEASURED_COLOUR, lw=2, label=f"{v.effector} path"))
     else:
         used = {str(s) for s in v.strategy[1:]}
         handles += [
-            Line2D([], [], color=STRATEGY_COLOURS[s], lw=2, label=f"hand: {LABELS[s]}")
+            Line2D([], [], color=STRATEGY_COLOURS[s], lw=2, label=f"{v.effector}: {LABELS[s]}")
             for s in STRATEGIES
             if s in used
         ]
