@@ -453,6 +453,7 @@ def test_the_summary_is_flat_and_groups(batch):
         ({"keep_balance": 1}, "keep_balance = 1; expected True or False"),
         ({"stress_lock": True}, "stress_lock = True"),
         ({"timing": "fast"}, "timing = 'fast'; expected one of"),
+        ({"posture_pace": "fast"}, "posture_pace = 'fast'; expected one of"),
         ({"posture_weight": (("knee", -1.0),)}, r"posture_weight\['knee'\] = -1.0"),
     ],
 )

@@ -84,6 +84,14 @@ class PlannerOptions:
         step is kept to first order), so that strength decides among postures a person
         would take (joint-displacement discomfort, Marler et al. 2009; docs/algorithm.md).
         0 is the paper (no preference).
+    posture_pace
+        How much of the joint-angle deviation one goal-directed step corrects: ``fixed``,
+        ``posture_gain`` of it whatever share of the path is left (the joints nearest their
+        limits of comfort straighten within the first few steps); ``progress``, the share the
+        step covers of the hand's remaining distance to the goal (min(1, h / d)), so the
+        deviation shrinks in proportion to the distance left and the joints move together
+        over the whole motion, as in joint-interpolated (posture-based) models of reaching
+        and rising (Rosenbaum et al. 2001). ``posture_gain`` still scales the upright term.
     neutral_deg, posture_weight
         The neutral angle [deg] (unnamed dofs: 0, upright standing) and the weight of each
         dof's deviation (unnamed: 0, free); by dof name.
@@ -182,7 +190,11 @@ class PlannerOptions:
                 raise ValueError(
                     f"PlannerOptions.{name} = {getattr(self, name)!r}; expected True or False"
                 )
-        for name, choices in (("moment_measure", ("own", "limiting")), ("timing", TIMINGS)):
+        for name, choices in (
+            ("moment_measure", ("own", "limiting")),
+            ("timing", TIMINGS),
+            ("posture_pace", ("fixed", "progress")),
+        ):
             if getattr(self, name) not in choices:
                 raise ValueError(
                     f"PlannerOptions.{name} = {getattr(self, name)!r}; expected one of "
@@ -223,6 +235,7 @@ class PlannerOptions:
     pair_hands: bool = True
     hold_stressed: bool = True
     posture_gain: float = 0.3
+    posture_pace: str = "fixed"
     neutral_deg: tuple[tuple[str, float], ...] = ()
     posture_weight: tuple[tuple[str, float], ...] = (
         ("ankle", 1.0),

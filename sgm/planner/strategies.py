@@ -275,7 +275,14 @@ def _weighted(ctx, state, reading, kind, w, cone, free, limit) -> Proposal:
         # while a seat carries the body, leaning and rising decide the posture (§9)
         seated = (cond.seat_N > 0)[:, None]
         movable = (ctx.active & ~_locked(ctx, cond) & ~seated).astype(float)
-        toward = posture_step(cond.jac, q, ctx.neutral, ctx.posture_w, movable, opt.damping)
+        weight = ctx.posture_w[None]
+        if opt.posture_pace == "progress":
+            # coordinated joints: each step corrects the share of the deviation that the
+            # step covers of the hand's remaining distance, so the posture arrives as the
+            # hand does (e ∝ distance left), not within the first few steps
+            left = np.minimum(1.0, reading.h / np.maximum(reading.dist, 1e-9))
+            weight = weight / opt.posture_gain * left[:, None]
+        toward = posture_step(cond.jac, q, ctx.neutral, weight, movable, opt.damping)
         if opt.upright_weight > 0 and "upper_trunk" in ctx.fig.body.points:
             up = opt.posture_gain * opt.upright_weight
             toward = toward + upright_step(
