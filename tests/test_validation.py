@@ -106,9 +106,9 @@ def test_planner_beats_the_1990_rules_on_every_joint(rise1):
 def test_progress_paced_posture_moves_the_joints_together(bench, rise1):
     """Golden (``posture_pace="progress"`` on rise 1): with the posture deviation corrected
     in proportion to the hand's remaining distance, the knee no longer straightens in the
-    first third of the rise; RMSE knee 16.3°, hip 6.9°, lumbar 12.3°, shoulder 14.7°
+    first third of the rise; RMSE knee 13.5°, hip 4.1°, lumbar 10.9°, shoulder 14.4°
     (default pacing: 37.4°, 24.0°, 20.1°, 21.6°), all below the 1990 rules; the ankle
-    (13.6°) and the elbow (27.5°) are not (bounds +20 %)."""
+    (12.7°) and the elbow (27.1°) are not; mean 13.8° (bounds +20 %)."""
     import sgm
 
     fig = bench.subject_figure()
@@ -117,8 +117,8 @@ def test_progress_paced_posture_moves_the_joints_together(bench, rise1):
     assert p["status"] == "reached"
     row = bench.score(fig, trial, p["t"], p["q"])
     paper = rise1["paper_rules"]
-    golden = {"knee": 16.3, "hip": 6.9, "lumbar": 12.3, "shoulder": 14.7}
+    golden = {"knee": 13.5, "hip": 4.1, "lumbar": 10.9, "shoulder": 14.4}
     for j, value in golden.items():
         assert row[f"rmse_{j}_deg"] <= 1.2 * value, j
         assert row[f"rmse_{j}_deg"] < paper[f"rmse_{j}_deg"], j
-    assert np.mean([row[f"rmse_{j}_deg"] for j in JOINTS]) <= 1.2 * 15.2
+    assert np.mean([row[f"rmse_{j}_deg"] for j in JOINTS]) <= 1.2 * 13.8

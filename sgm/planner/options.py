@@ -86,12 +86,14 @@ class PlannerOptions:
         0 is the paper (no preference).
     posture_pace
         How much of the joint-angle deviation one goal-directed step corrects: ``fixed``,
-        ``posture_gain`` of it whatever share of the path is left (the joints nearest their
-        limits of comfort straighten within the first few steps); ``progress``, the share the
-        step covers of the hand's remaining distance to the goal (min(1, h / d)), so the
-        deviation shrinks in proportion to the distance left and the joints move together
-        over the whole motion, as in joint-interpolated (posture-based) models of reaching
-        and rising (Rosenbaum et al. 2001). ``posture_gain`` still scales the upright term.
+        ``posture_gain`` of it whatever share of the path is left (the joints furthest from
+        neutral straighten within the first few steps); ``progress``, the share the step
+        covers of the hand's remaining distance to the goal, h / d, at most
+        ``posture_gain``, so the deviation shrinks in proportion to the distance left and
+        the joints move together over the whole motion, as in joint-interpolated
+        (posture-based) models of reaching and rising (Rosenbaum et al. 2001); the bound
+        keeps the last steps (h ≈ d) from turning the path's corner at once.
+        ``posture_gain`` still scales the upright term.
     neutral_deg, posture_weight
         The neutral angle [deg] (unnamed dofs: 0, upright standing) and the weight of each
         dof's deviation (unnamed: 0, free); by dof name.

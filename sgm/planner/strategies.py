@@ -279,8 +279,9 @@ def _weighted(ctx, state, reading, kind, w, cone, free, limit) -> Proposal:
         if opt.posture_pace == "progress":
             # coordinated joints: each step corrects the share of the deviation that the
             # step covers of the hand's remaining distance, so the posture arrives as the
-            # hand does (e ∝ distance left), not within the first few steps
-            left = np.minimum(1.0, reading.h / np.maximum(reading.dist, 1e-9))
+            # hand does (e ∝ distance left), not within the first few steps; never more than
+            # the fixed share, or the last steps (h ≈ d) would turn the path's corner at once
+            left = np.minimum(opt.posture_gain, reading.h / np.maximum(reading.dist, 1e-9))
             weight = weight / opt.posture_gain * left[:, None]
         toward = posture_step(cond.jac, q, ctx.neutral, weight, movable, opt.damping)
         if opt.upright_weight > 0 and "upper_trunk" in ctx.fig.body.points:
