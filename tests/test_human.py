@@ -96,6 +96,21 @@ def test_a_heavier_top_lift_pulls_back_more_and_deviates_more(db):
     assert (ratio[1] > ratio[0]).all()
 
 
+def test_a_start_between_cl_and_tau_max_is_planned(db):
+    """Issue 14: below τmax a start above cl is discomfort, and the planner moves to regain
+    comfort instead of giving up. M50 starts the top-shelf lift at 45 and 60 N between cl and
+    τmax (0.62 and 0.76 of it when this was written) and reaches the goal; the held comfort
+    ends below cl."""
+    m50 = agent_from_spec("M50", db=db)
+    task = load_task("lift-top-shelf")
+    for load in (45.0, 60.0):
+        r = plan(task, m50, load_N=load)
+        start = r.comfort[0, 0]
+        assert task.comfort_level < start < 1.0, load
+        assert r.status[0] == "reached", (load, r.reason[0])
+        assert r.held_comfort[0, r.steps[0]] < task.comfort_level
+
+
 @pytest.mark.parametrize("options", [PlannerOptions(), PlannerOptions.paper_rules()])
 def test_a_start_beyond_tau_max_is_aborted_at_step_0(db, options):
     """§6.3: a joint at its maximum strength cannot go on. 200 N in one hand at the middle
