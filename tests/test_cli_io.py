@@ -108,6 +108,8 @@ def test_assess_report_has_the_compare_pages(tmp_path):
     assert f"page {n}" in text[0] and "Flagged frames" in text[-1]
     assert "assessment of a measured motion" in text[0]
     assert WALKER in text[0] and WALKER.split(",")[0] in text[1]
+    assert reader.metadata.subject == f"assessment of {WALK.name}"
+    assert reader.metadata.title.startswith("Strength Guided Motion: ")
     assert f"{row['max_comfort']:.2f}" in text[1]  # the summary table's max comfort
     assert row["limiting_joint"] in text[1] and "measured" in text[1]
     assert f"{row['frames_feet_off_floor']} frames" in text[0]

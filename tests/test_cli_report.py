@@ -67,6 +67,21 @@ def test_compare_pdf_has_the_agents_and_header(written):
         assert word in cover
 
 
+def test_compare_pdf_document_information(written):
+    """The PDF's metadata: the task in the title, the analyst as author, what it compares as
+    subject, and the toolkit with its version as creator."""
+    from pypdf import PdfReader
+
+    from sgm.report.compare import toolkit_version
+
+    d, _, _ = written
+    info = PdfReader(d / "r.pdf").metadata
+    assert info.title == f"Strength Guided Motion: {TASK}"
+    assert info.author == "Ann Alyst"
+    assert info.subject == f"comparison of agents on {TASK}"
+    assert info.creator == f"sgm {toolkit_version()}"
+
+
 def test_compare_refuses_existing_outputs_without_force(written):
     d, _, args = written
     before = (d / "r.pdf").read_bytes()

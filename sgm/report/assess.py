@@ -240,12 +240,7 @@ def assess_report_pdf(measured, table, traj, row, agent, header: ReportHeader | 
     titles = ["Cover: measured motion, assessment, flags", *(t for t, _ in pages)]
     toc = list(enumerate(titles, start=1))
     buf = io.BytesIO()
-    meta = {
-        "Title": f"Strength Guided Motion: {header.task_name}",
-        "Author": header.analyst or "sgm",
-        "Subject": header.comment or f"assessment of {Path(measured.source).name}",
-        "Creator": f"sgm {toolkit_version()}",
-    }
+    meta = header.pdf_metadata(f"assessment of {Path(measured.source).name}")
     with matplotlib.rc_context({"pdf.fonttype": 42, "font.size": 8}):
         with PdfPages(buf, metadata=meta) as pdf:
             fig = MplFigure(figsize=A4)

@@ -96,6 +96,16 @@ class ReportHeader:
     def as_dict(self) -> dict[str, str]:
         return asdict(self)
 
+    def pdf_metadata(self, subject: str) -> dict[str, str]:
+        """The PDF's document information: title from the task, author the analyst, subject
+        the header's comment or ``subject``, creator this toolkit and its version."""
+        return {
+            "Title": f"Strength Guided Motion: {self.task_name}",
+            "Author": self.analyst or "sgm",
+            "Subject": self.comment or subject,
+            "Creator": f"sgm {toolkit_version()}",
+        }
+
 
 def read_header(path, **overrides) -> ReportHeader:
     """Header fields from a small TOML file (a ``[report]`` table, or top-level keys
@@ -751,12 +761,7 @@ def report_pdf(
     total = len(pages)
     toc = [(n, p.title) for n, p in enumerate(pages, start=1)] if total > TOC_AFTER else None
     buf = io.BytesIO()
-    metadata = {
-        "Title": f"Strength Guided Motion: {header.task_name}",
-        "Author": header.analyst or "sgm",
-        "Subject": header.comment or f"comparison of agents on {cmp.task.name}",
-        "Creator": f"sgm {toolkit_version()}",
-    }
+    metadata = header.pdf_metadata(f"comparison of agents on {cmp.task.name}")
     with matplotlib.rc_context({"pdf.fonttype": 42, "font.size": 8}):
         with PdfPages(buf, metadata=metadata) as pdf:
             for n, page in enumerate(pages, start=1):
