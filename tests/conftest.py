@@ -2,13 +2,21 @@
 
 from __future__ import annotations
 
+import os
 import shutil
 from pathlib import Path
 
 import pytest
+from hypothesis import settings
 
 from sass import default_data_dir, load_database
 from sass.schema import WORKBOOKS
+
+# The property tests draw the same examples on every run (a CI run must not fail on what a
+# new random draw happens to find); SGM_HYPOTHESIS=hunt draws new ones to look for failures.
+settings.register_profile("repeatable", derandomize=True)
+settings.register_profile("hunt", derandomize=False)
+settings.load_profile("hunt" if os.environ.get("SGM_HYPOTHESIS") == "hunt" else "repeatable")
 
 
 @pytest.fixture(scope="session")

@@ -152,6 +152,12 @@ def check_every_command(folder: Path) -> None:
             code, out = run(
                 ["plan", "lift-top-shelf", "--agent", agents[1], "--json", "--out", tmp, *data]
             )
+            # a body (a shorter arm or trunk, still plausible) that cannot reach the goal at
+            # all is refused as a task it cannot do: one line naming the task file's goal
+            text = out.strip()
+            if code == 2 and "\n" not in text and "[goal] position is out of reach" in text:
+                assert text.startswith("Error: ") and "lift-top-shelf.toml" in text, out
+                return
             assert code in (0, 3), out
             summary = json.loads(out[out.index("{") :])
             assert all(math.isfinite(x) for x in numbers(summary)), out
