@@ -113,17 +113,18 @@ def _smooth(slope: np.ndarray, weight: np.ndarray, window: int) -> np.ndarray:
 
 
 def _lines(a, b, c, lo, hi):
-    """The bounds of σ̈ at a point as lines in x = σ̇²: σ̈ ≥ p + q·x and σ̈ ≤ r + s·x per joint
-    (..., n) (unbounded where a ≈ 0), and the largest x at which those joints' torques
-    c + b·x still fit (..., ), from τ = a·σ̈ + b·x + c within [lo, hi]."""
+    """The bounds of σ̈ at a point as lines in x = σ̇² with one slope per joint:
+    low + slope·x ≤ σ̈ ≤ high + slope·x (..., n) (unbounded where a ≈ 0), and the largest x at
+    which those joints' torques c + b·x still fit (...,), from τ = a·σ̈ + b·x + c within
+    [lo, hi]."""
     small = np.abs(a) < 1e-9
     safe = np.where(small, 1.0, a)
     slope = np.where(small, 0.0, -b / safe)
-    r = np.where(small, np.inf, (np.where(a > 0, hi, lo) - c) / safe)
-    p = np.where(small, -np.inf, (np.where(a > 0, lo, hi) - c) / safe)
+    high = np.where(small, np.inf, (np.where(a > 0, hi, lo) - c) / safe)
+    low = np.where(small, -np.inf, (np.where(a > 0, lo, hi) - c) / safe)
     with np.errstate(divide="ignore", invalid="ignore"):
         fit = np.where(b > 0, (hi - c + 1e-9) / b, np.where(b < 0, (lo - c - 1e-9) / b, np.inf))
-    return p, slope, r, slope, np.min(np.where(small, fit, np.inf), axis=-1)
+    return low, high, slope, np.min(np.where(small, fit, np.inf), axis=-1)
 
 
 def _controlled(a, b, c, lo, hi, dsig, speed_cap=MAX_RAD_S):
@@ -143,30 +144,30 @@ def _controlled(a, b, c, lo, hi, dsig, speed_cap=MAX_RAD_S):
     n_pts = a.shape[0]
     mvc_x = np.broadcast_to(np.asarray(speed_cap, dtype=float) ** 2, a.shape[:-1])
     reach = np.zeros(a.shape[:-1])  # largest controllable x per point; 0 at the last
-
+    # the joints' upper bounds at each point, kept for the forward pass
+    highs, slopes = [None] * n_pts, [None] * n_pts
     for k in range(n_pts - 2, -1, -1):
-        p, q, r, s, x_max = _lines(a[k], b[k], c[k], lo[k], hi[k])
+        low, high, slope, x_max = _lines(a[k], b[k], c[k], lo[k], hi[k])
+        highs[k], slopes[k] = high, slope
         two = 2.0 * dsig[k]
         moving = two > 0
         inv = np.where(moving, 1.0 / np.where(moving, two, 1.0), 0.0)
         # the step's own bounds: x + 2Δσ·u stays in [0, reach] (a zero-length step keeps x)
-        p = np.concatenate([p, np.where(moving, 0.0, -np.inf)[..., None]], -1)
-        q = np.concatenate([q, -inv[..., None]], -1)
-        r = np.concatenate([r, np.where(moving, reach[k + 1] * inv, np.inf)[..., None]], -1)
-        s = np.concatenate([s, -inv[..., None]], -1)
+        low = np.concatenate([low, np.where(moving, 0.0, -np.inf)[..., None]], -1)
+        high = np.concatenate([high, np.where(moving, reach[k + 1] * inv, np.inf)[..., None]], -1)
+        slope = np.concatenate([slope, -inv[..., None]], -1)
         x_max = np.minimum(x_max, np.where(moving, np.inf, reach[k + 1]))
-        # lower bound m against upper bound n: p_m + q_m x ≤ r_n + s_n x
-        rise = q[..., :, None] - s[..., None, :]
+        # lower bound m against upper bound n: low_m + slope_m x ≤ high_n + slope_n x
+        rise = slope[..., :, None] - slope[..., None, :]
         with np.errstate(invalid="ignore"):
-            gap = r[..., None, :] - p[..., :, None]  # ≥ 0: x = 0 fits
+            gap = high[..., None, :] - low[..., :, None]  # ≥ 0: x = 0 fits
             cross = np.where(rise > 1e-15, gap / np.where(rise > 1e-15, rise, 1.0), np.inf)
         x_max = np.minimum(x_max, np.min(cross, axis=(-2, -1)))
         reach[k] = np.clip(x_max, 0.0, mvc_x[k])
     x = np.zeros(a.shape[:-1])
     u = np.zeros(a.shape[:-1])
     for k in range(n_pts - 1):
-        p, q, r, s, _ = _lines(a[k], b[k], c[k], lo[k], hi[k])
-        u_hi = np.min(r + s * x[k][..., None], axis=-1)
+        u_hi = np.min(highs[k] + slopes[k] * x[k][..., None], axis=-1)
         two = 2.0 * dsig[k]
         cap = (reach[k + 1] - x[k]) / np.where(two > 0, two, 1.0)
         uk = np.maximum(np.minimum(u_hi, cap), -x[k] / np.where(two > 0, two, 1.0))
