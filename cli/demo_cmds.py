@@ -13,6 +13,7 @@ from .params import (
     check_out_folder,
     data_option,
     database,
+    force_option,
     refuse_existing,
     write_folder_atomic,
 )
@@ -92,7 +93,7 @@ BATCH_FILES = ("summary.csv", "steps.csv", "batch.pdf")
     default=None,
     help="Write an empty scenario workbook (with drop-down lists) instead.",
 )
-@click.option("--force", is_flag=True, help="Replace existing outputs.")
+@force_option
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 @data_option
 def batch_cmd(scenarios, out_dir, template, force, quiet, data_dir):

@@ -14,6 +14,7 @@ from .params import (
     check_out_folder,
     data_option,
     database,
+    force_option,
     parse_load,
     refuse_existing,
     to_json,
@@ -67,7 +68,7 @@ ASSESS_FILES = ("trajectory.csv", "summary.json", "path.png")
     default=None,
     help="Also write the PDF report (the pages of sgm compare) to this file.",
 )
-@click.option("--force", is_flag=True, help="Replace existing outputs.")
+@force_option
 @click.option("--json", "as_json", is_flag=True, help="Print the summary as JSON.")
 @data_option
 def assess_cmd(
