@@ -294,25 +294,10 @@ def _setup(fig: Figure, tasks, ti, effectors, opt: PlannerOptions):
     tol = _per_task(tasks, ti, "tolerance_m")
     pair = _pairing(fig, effectors) if opt.pair_hands else np.eye(body.n_dof)
     hand0 = np.mean([point_position(body, q, e) for e in effectors], axis=0)
-    # where the effectors are when the body stands upright (a goal in the standing frame)
-    upright = np.zeros_like(q)
-    standing = np.mean([point_position(body, upright, e) for e in effectors], axis=0)
-    goal = np.zeros((b, 3))
-    for i, t in enumerate(tasks):
-        m = ti == i
-        goal[m] = t.goal_m(np.atleast_1d(fig.agent.stature)[m], hand0[m, 1], standing[m])
+    goal = _goals(fig, tasks, ti, effectors, hand0)
     zeros = np.zeros(b)
     load = load_at(tasks, ti, hand0, zeros, zeros)
-    mode = np.array([t.mode for t in (tasks[i] for i in ti)])
     weight_N = -GRAVITY[2] * (body.mass.sum(-1) + body.base_mass)
-    share = load / weight_N
-    by_share = np.where(share >= opt.static_share, "static", "dynamic")
-    auto = by_share if opt.timing == "rate" else opt.timing
-    mode = np.where(mode == "auto", auto, mode)
-    # a load over time is only known on the static planning clock
-    timed = np.array(
-        [tasks[i].load.over == "time_s" and tasks[i].load.kind != "constant" for i in ti]
-    )
     ctx = PlanContext(
         fig=fig,
         tasks=tuple(tasks),
@@ -329,7 +314,7 @@ def _setup(fig: Figure, tasks, ti, effectors, opt: PlannerOptions):
         active=active,
         addable=_addable(fig, tasks, ti, active, opt),
         goal=goal,
-        mode=np.where(timed, "static", mode),
+        mode=_modes(tasks, ti, load / weight_N, opt),
         pair=pair,
         paired=not np.array_equal(pair, np.eye(body.n_dof)),
         links=tuple(body.points[e][0] for e in effectors),
@@ -369,6 +354,33 @@ def _setup(fig: Figure, tasks, ti, effectors, opt: PlannerOptions):
     # no strength to begin: a joint beyond its τmax cannot move at all (§6.3)
     state.abort(state.running & (cond.comfort >= 1.0), Reason.OVERLOADED, 0, cond.limiting)
     return ctx, state
+
+
+def _goals(fig: Figure, tasks, ti, effectors, hand0: np.ndarray) -> np.ndarray:
+    """Each member's goal [m] (B, 3), from its task's goal frame: a standing goal is placed
+    from where the effectors are when the body stands upright (every joint at 0)."""
+    body = fig.body
+    upright = np.zeros((len(ti), body.n_dof))
+    standing = np.mean([point_position(body, upright, e) for e in effectors], axis=0)
+    stature = np.atleast_1d(fig.agent.stature)
+    goal = np.zeros((len(ti), 3))
+    for i, t in enumerate(tasks):
+        m = ti == i
+        goal[m] = t.goal_m(stature[m], hand0[m, 1], standing[m])
+    return goal
+
+
+def _modes(tasks, ti, share: np.ndarray, opt: PlannerOptions) -> np.ndarray:
+    """Each member's timing mode (B,): the task's, with ``auto`` resolved by the options'
+    timing (or, for the paper's rate control, static from ``static_share`` of body weight,
+    the load's ``share``, up); a load over time is only known on the static planning clock."""
+    mode = np.array([tasks[i].mode for i in ti])
+    by_share = np.where(share >= opt.static_share, "static", "dynamic")
+    mode = np.where(mode == "auto", by_share if opt.timing == "rate" else opt.timing, mode)
+    timed = np.array(
+        [tasks[i].load.over == "time_s" and tasks[i].load.kind != "constant" for i in ti]
+    )
+    return np.where(timed, "static", mode)
 
 
 def _by_dof(fig: Figure, pairs, convert=np.asarray) -> np.ndarray:
