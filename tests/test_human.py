@@ -43,15 +43,15 @@ def test_the_lumbar_spine_stays_out_of_deep_extension(measured):
 
 
 def test_hand_paths_are_smooth(measured):
-    """Issue 14: a median of at most 3 direction reversals per metre over the reached plans
-    (the paper's rules zig-zag at over 20)."""
-    for name, limit in (("default", 3.0), ("rules", None)):
+    """Issue 14: a median of at most 3 direction reversals per metre over the reached plans,
+    and none above 8 (the paper's rules zig-zag at over 20, up to 50)."""
+    for name in ("default", "rules"):
         m = measured[name]
-        median = m[m["status"] == "reached"]["reversals_per_m"].median()
-        if limit is None:
-            assert median > 10.0
+        reached = m[m["status"] == "reached"]["reversals_per_m"]
+        if name == "rules":
+            assert reached.median() > 10.0 and reached.max() > 20.0
         else:
-            assert median <= limit
+            assert reached.median() <= 3.0 and reached.max() <= 8.0
 
 
 def test_the_trunk_leans_back_less_and_ends_upright(measured):
@@ -188,7 +188,7 @@ def test_a_light_lift_is_fast_and_not_slower_than_a_heavy_one(bottom_lifts):
     assert light["duration_s"] < heavy["duration_s"]
 
 
-@pytest.mark.xfail(strict=True, reason="issue 14: 3.64 s measured, the target is 3 s")
+@pytest.mark.xfail(strict=True, reason="issue 14: 3.33 s measured, the target is 3 s")
 def test_a_light_lift_from_the_bottom_shelf_takes_at_most_3_s(bottom_lifts):
     assert bottom_lifts[10.0]["duration_s"] <= 3.0
 

@@ -80,3 +80,63 @@ def test_every_point_fits_and_the_motion_runs_rest_to_rest(seed):
     assert np.all(x >= 0.0) and np.all(x <= 36.0 + 1e-9)
     np.testing.assert_array_equal(x[0], 0.0)
     np.testing.assert_allclose(x[-1], 0.0, atol=1e-9)
+
+
+def test_the_odd_reflected_average_keeps_ends_and_straight_lines():
+    """moving_average pads by odd reflection: a straight path comes back unchanged (ends,
+    tangent and all), and a bend is rounded without moving the ends."""
+    from sgm.planner.path import moving_average
+
+    u = np.linspace(0.0, 1.0, 50)
+    line = np.stack([2.0 * u - 1.0, -0.5 * u], -1)
+    np.testing.assert_allclose(moving_average(line, 7), line, atol=1e-12)
+    bend = np.stack([u, np.abs(u - 0.5)], -1)
+    smooth = moving_average(bend, 7)
+    np.testing.assert_allclose(smooth[[0, -1]], bend[[0, -1]], atol=1e-12)
+    assert smooth[25, 1] > bend[25, 1] + 0.01  # the corner at u = 0.5 is cut
+    np.testing.assert_array_equal(moving_average(bend, 0), bend)
+
+
+def test_the_refined_grid_is_linear_along_each_step_and_keeps_the_points():
+    from sgm.planner.rate import _refined, _slope_at_points
+
+    v = np.array([[0.0, 1.0], [4.0, 1.0], [2.0, 3.0]])  # (K+1 = 3, B = 2)
+    fine = _refined(v, 4)
+    assert fine.shape == (9, 2)
+    np.testing.assert_array_equal(fine[::4], v)
+    np.testing.assert_allclose(fine[:5, 0], [0.0, 1.0, 2.0, 3.0, 4.0])
+    # the slope at a point is the mean of its steps' slopes; a standing step has none
+    sigma = np.array([0.0, 1.0, 1.0, 3.0])
+    y = np.array([0.0, 2.0, 2.0, 0.0])
+    np.testing.assert_allclose(_slope_at_points(sigma, y), [2.0, 2.0, -1.0, -1.0])
+
+
+def test_the_smooth_profile_never_runs_faster_than_the_optimum(monkeypatch):
+    """The time-averaged speed is capped by the time-optimal one (on the refined grid, the
+    floor inside included), so at every point the profile, at its own duration, is no faster
+    than the optimum; it runs from rest to rest with its phase rising from 0 to 1."""
+    from sgm.planner import rate
+
+    durations = []  # each member's own duration: the last path time computed for it
+    path_times = rate._path_times
+    monkeypatch.setattr(
+        rate,
+        "_path_times",
+        lambda s, v: durations.append(path_times(s, v)[-1]) or path_times(s, v),
+    )
+    a, b, c, lo, hi, dsig = _model(3, k_pts=30, batch=2)
+    dsig = dsig[:-1]  # (K, B): one length per step between the 30 points
+    terms = rate.PathTerms(dsig.T, None, None, a, b, c, lo, hi)
+    phase, rate_tau, _ = rate._smooth_optimal_profile(terms, 1.0, np.stack([-lo, hi], -1), 6.0)
+    fine = [rate._refined(v, rate.REFINE) for v in (a, b, c, lo, hi)]
+    steps = np.repeat(dsig / rate.REFINE, rate.REFINE, axis=0)
+    optimum = np.sqrt(rate._controlled(*fine, steps, speed_cap=6.0)[0])
+    optimum[1:-1] = np.maximum(optimum[1:-1], rate.SPEED_FLOOR * optimum.max(0))
+    own = durations[2 - 1 :: 2]  # per member: the smoothing's path times, then the profile's
+    for i in range(2):
+        assert phase[i, 0] == 0.0 and phase[i, -1] == 1.0
+        assert np.all(np.diff(phase[i]) > 0)
+        assert rate_tau[0, i] == rate_tau[-1, i] == 0.0
+        speed = rate_tau[:, i] / own[i]  # σ̇ = (dσ/dτ) / T
+        assert np.all(speed <= optimum[:: rate.REFINE, i] * (1 + 1e-9))
+        assert speed.max() > 0.5 * optimum[:, i].max()  # capped, not stalled

@@ -133,23 +133,27 @@ def interp_columns(x: np.ndarray, xp: np.ndarray, fp: np.ndarray) -> np.ndarray:
     return np.stack([np.interp(x, xp, fp[:, j]) for j in range(fp.shape[-1])], -1)
 
 
-def moving_average(x: np.ndarray, pad: int, taps: int) -> np.ndarray:
-    """Each column of ``x`` (m, n) averaged over ``taps`` samples, its ends held (padded with
-    ``pad`` copies of the edge values)."""
-    padded = np.pad(x, ((pad, pad), (0, 0)), mode="edge")
-    kernel = np.ones(taps) / taps
-    smooth = np.stack(
-        [np.convolve(padded[:, j], kernel, mode="same") for j in range(x.shape[-1])], -1
+def moving_average(x: np.ndarray, half: int) -> np.ndarray:
+    """Each column of ``x`` (m, n) averaged over the 2·``half`` + 1 samples centred on it,
+    the ends padded by odd reflection about the end values: the average keeps both ends and
+    their tangents (edge padding would flatten the ends into a spurious bend) and still
+    smooths right up to them."""
+    half = min(half, x.shape[0] - 1)
+    if half < 1:
+        return np.array(x, dtype=float)
+    padded = np.concatenate([2 * x[0] - x[half:0:-1], x, 2 * x[-1] - x[-2 : -half - 2 : -1]])
+    kernel = np.ones(2 * half + 1) / (2 * half + 1)
+    return np.stack(
+        [np.convolve(padded[:, j], kernel, mode="valid") for j in range(x.shape[-1])], -1
     )
-    return smooth[pad:-pad]
 
 
 def smooth_path(q: np.ndarray, valid: np.ndarray, share: float, grid: int = 256) -> np.ndarray:
     """Joint angles (B, S+1, n) of each member's path smoothed over ``share`` of its
     joint-space length, its first and last postures kept: the path resampled at ``grid``
-    even steps of length, averaged over a window of that share (edges held), and read back at
-    the points' own lengths. The planner's steps are then keyframes of a smooth motion, as
-    the paper's were (§9); the corners where strategies alternate are rounded off."""
+    even steps of length, averaged over a window of that share (:func:`moving_average`), and
+    read back at the points' own lengths. The planner's steps are then keyframes of a smooth
+    motion, as the paper's were (§9); the corners where strategies alternate are rounded off."""
     out = np.array(q, dtype=float)
     for i in range(q.shape[0]):  # per member: each has its own length
         k = int(valid[i].sum())
@@ -159,11 +163,7 @@ def smooth_path(q: np.ndarray, valid: np.ndarray, share: float, grid: int = 256)
             continue
         u = np.linspace(0.0, sigma[-1], grid)
         even = interp_columns(u, sigma, path)
-        width = max(1, round(share * grid))
-        smooth = moving_average(even, width, 2 * (width // 2) + 1)
-        # hold the ends: blend from the raw path at the ends to the smooth one inside
-        ramp = np.clip(np.minimum(u, sigma[-1] - u) / (share * sigma[-1]), 0.0, 1.0)[:, None]
-        smooth = ramp * smooth + (1.0 - ramp) * even
+        smooth = moving_average(even, round(share * grid) // 2)
         back = interp_columns(sigma, u, smooth)
         out[i, :k] = back
         out[i, k:] = back[-1]

@@ -39,6 +39,7 @@ SMOOTH_SEGMENTS = 7  # window of the path-tangent average (keyframes interpolate
 CREEP_RAD_S = 0.05  # slowest joint-path speed inside a path, so every step ends in time
 MAX_RAD_S = 6.0  # joint-path speed cap [rad/s] (fast human arm motion, ~350°/s)
 DISCOMFORT_MARGIN = 0.05  # extra band of τmax where the static torque already exceeds τc
+REFINE = 4  # grid points per step of the time-optimal profile (8 or 16: durations within 1 %)
 SPEED_FLOOR = 0.1  # share of its peak below which the smoothed optimum never falls inside
 SMOOTH_TIME_SHARE = 0.05  # share of its duration the time-optimal speed is averaged over
 MIN_JERK_SMOOTHING = 0.1  # share of the path's length a minimum-jerk timing smooths over
@@ -288,8 +289,7 @@ def _arc_tangents(q: np.ndarray, dsig: np.ndarray, share: float, grid: int = 256
         if total <= 1e-9:
             continue
         u = np.linspace(0.0, total, grid)
-        width = max(1, round(share * grid))
-        smooth = moving_average(interp_columns(u, sigma, q[i]), width, width)
+        smooth = moving_average(interp_columns(u, sigma, q[i]), round(share * grid) // 2)
         d1 = np.gradient(smooth, u, axis=0)
         d2 = np.gradient(d1, u, axis=0)
         qp[i] = interp_columns(sigma, u, d1)
@@ -341,42 +341,70 @@ def _smoothed_in_time(sigma: np.ndarray, speed: np.ndarray, share: float, grid: 
     return tt, s * (sigma[-1] / s[-1])  # the averages keep the length to rounding
 
 
+def _refined(v: np.ndarray, fine: int) -> np.ndarray:
+    """``v`` (K+1, ...) at ``fine`` points per step, linear along each step ((K·fine + 1, ...))."""
+    w = (np.arange(fine) / fine).reshape((1, fine) + (1,) * (v.ndim - 1))
+    inner = v[:-1, None] * (1.0 - w) + v[1:, None] * w
+    return np.concatenate([inner.reshape((-1, *v.shape[1:])), v[-1:]])
+
+
+def _slope_at_points(sigma: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """dy/dσ at the points (K+1,): the mean of the slopes of the steps either side (zero-length
+    steps, where a member stands, have none)."""
+    ds, dy = np.diff(sigma), np.diff(y)
+    moving = ds > 0
+    slope = np.where(moving, dy / np.where(moving, ds, 1.0), 0.0)
+    total = np.pad(slope, (1, 0)) + np.pad(slope, (0, 1))
+    count = np.pad(moving, (1, 0)).astype(float) + np.pad(moving, (0, 1))
+    return total / np.maximum(count, 1.0)
+
+
 def _smooth_optimal_profile(terms: PathTerms, level, strength, cap) -> tuple[np.ndarray, ...]:
     """The time-optimal profile within ``level``·τmax and the speed caps (eq. 9-15's passes,
-    :func:`_controlled`), its speed averaged in time over SMOOTH_TIME_SHARE of its duration,
-    as phase τ per point (B, K+1) and σ', σ'' in τ (K+1, B).
+    :func:`_controlled`, on a grid REFINE times finer than the steps, a, b, c and the limits
+    linear along each step), its speed averaged in time over SMOOTH_TIME_SHARE of its
+    duration and never above the optimum, as phase τ per point (B, K+1) and σ', σ'' in τ
+    (K+1, B).
 
     The optimum slows where the path turns (from the legs' extension to the arms' raise, say)
     and speeds up where it runs straight, as a person does; a single bell (minimum jerk)
     would cross a turn at full speed. The averaging rounds the bang-bang optimum's switches,
-    so that the acceleration is continuous."""
+    so that the acceleration is continuous. Where the average would run faster than the
+    optimum (into a narrow dip, where a joint's speed-dependent torque binds), the optimum's
+    own speed is kept, so that one local bound does not slow the whole motion through the
+    scaling of :func:`profile_timing`. On the steps' own grid the optimum would brake to
+    rest inside the path where one step's speed-dependent torque binds, and creep on from
+    there; REFINE points per step resolve the braking."""
     lo, hi = -level * strength[..., 0], level * strength[..., 1]
     lo = np.where(terms.c < lo, terms.c - DISCOMFORT_MARGIN * strength[..., 0], lo)
     hi = np.where(terms.c > hi, terms.c + DISCOMFORT_MARGIN * strength[..., 1], hi)
     dsig_t = np.moveaxis(terms.dsig, -1, 0)  # (K, B)
-    x = _controlled(terms.a, terms.b, terms.c, lo, hi, dsig_t, speed_cap=cap)[0]
+    cap = np.broadcast_to(np.asarray(cap, dtype=float), terms.a.shape[:-1])
+    fine = [_refined(v, REFINE) for v in (terms.a, terms.b, terms.c, lo, hi, cap)]
+    x = _controlled(*fine[:5], np.repeat(dsig_t / REFINE, REFINE, axis=0), speed_cap=fine[5])[0]
     optimum = np.sqrt(x)
     # the discrete optimum may stop at a point inside the path (and creep on from there); the
     # motion never stops inside, its speed is floored, and the scaling below makes it fit
-    sigma = np.concatenate([np.zeros_like(optimum[:1]), np.cumsum(dsig_t, 0)])  # (K+1, B)
+    start = np.zeros((1, *dsig_t.shape[1:]))
+    sigma = _refined(np.concatenate([start, np.cumsum(dsig_t, 0)]), REFINE)  # (K·REFINE+1, B)
     inside = (sigma > 0) & (sigma < sigma[-1])  # a member's own points, not its ends
     optimum = np.where(inside, np.maximum(optimum, SPEED_FLOOR * optimum.max(0)), optimum)
     phase, rate, accel = (np.zeros_like(optimum) for _ in range(3))
     for i in range(optimum.shape[1]):  # per member: each has its own duration
-        if sigma[-1, i] <= 1e-12 or not np.any(optimum[:, i] > 0):
+        sig = sigma[:, i]
+        if sig[-1] <= 1e-12 or not np.any(optimum[:, i] > 0):
             continue
-        tt, s = _smoothed_in_time(sigma[:, i], optimum[:, i], SMOOTH_TIME_SHARE)
-        tau = (tt - tt[0]) / (tt[-1] - tt[0])
-        keep = np.concatenate([[True], np.diff(s) > 1e-12 * sigma[-1, i]])
-        phase[:, i] = np.interp(sigma[:, i], s[keep], tau[keep])
-        d1 = np.gradient(s, tau)
-        rate[:, i] = np.interp(phase[:, i], tau, d1)
-        accel[:, i] = np.interp(phase[:, i], tau, np.gradient(d1, tau))
-        # at rest at both ends exactly (the averages' tails leave a speed of ~1e-6 there)
-        ends = (sigma[:, i] <= 0.0) | (sigma[:, i] >= sigma[-1, i])
-        phase[:, i] = np.where(sigma[:, i] >= sigma[-1, i], 1.0, phase[:, i])
-        rate[ends, i], accel[ends, i] = 0.0, 0.0
-    return phase.T, rate, accel
+        tt, s = _smoothed_in_time(sig, optimum[:, i], SMOOTH_TIME_SHARE)
+        keep = np.concatenate([[True], np.diff(s) > 1e-12 * sig[-1]])
+        averaged = np.interp(sig, s[keep], np.gradient(s, tt)[keep])
+        speed = np.where(inside[:, i], np.minimum(averaged, optimum[:, i]), 0.0)
+        t = _path_times(sig, speed)
+        duration = t[-1]
+        phase[:, i] = t / duration
+        rate[:, i] = speed * duration
+        accel[:, i] = _slope_at_points(sig, 0.5 * speed**2) * duration**2
+        accel[~inside[:, i], i] = 0.0  # at rest at both ends exactly
+    return phase[::REFINE].T, rate[::REFINE], accel[::REFINE]
 
 
 PROFILES = {"min_jerk": _min_jerk_profile, "smooth": _smooth_optimal_profile}
