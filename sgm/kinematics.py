@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from sass.strength import G
 from sgm.body import Body
 
 __all__ = [
@@ -19,6 +20,7 @@ __all__ = [
     "Frames",
     "balance",
     "center_of_mass",
+    "centre_of_pressure_x",
     "forward_kinematics",
     "jacobian",
     "jdot_qdot",
@@ -58,8 +60,9 @@ class Balance:
     com : ndarray, shape (..., 3)
         Whole-body centre of mass [m].
     margin_m : ndarray, shape (...)
-        Smallest signed distance from the floor projection of the COM to the bounds of the
-        support interval(s) [m]; positive inside.
+        Smallest signed distance from the static centre of pressure (the floor projection of
+        the COM, moved by a held load) to the bounds of the support interval(s) [m];
+        positive inside.
     balanced : ndarray of bool, shape (...)
         ``margin_m >= 0``.
     """
@@ -392,13 +395,27 @@ def jdot_qdot(
     return linear if kind == "linear" else np.concatenate((linear, omega_dot), axis=-1)
 
 
+def centre_of_pressure_x(
+    com_x: ArrayLike, body_weight_N: ArrayLike, load_N: ArrayLike = 0.0, load_x: ArrayLike = 0.0
+) -> np.ndarray:
+    """Where the floor's reaction acts in a static posture, x [m]: the body's weight at its
+    centre of mass ``com_x`` and a load's weight ``load_N`` [N] hanging at ``load_x`` [m]
+    (the hands) balanced about the floor, (W·x_com + F·x_load) / (W + F). A load held in
+    front moves it forward: the body must lean back to keep it over the feet."""
+    w, f = np.asarray(body_weight_N, dtype=float), np.asarray(load_N, dtype=float)
+    return (w * np.asarray(com_x) + f * np.asarray(load_x)) / (w + f)
+
+
 def balance(
     body: Body,
     q: ArrayLike,
     support_x: tuple[ArrayLike, ArrayLike],
     support_y: tuple[ArrayLike, ArrayLike] | None = None,
+    load_N: ArrayLike = 0.0,
+    load_x: ArrayLike = 0.0,
 ) -> Balance:
-    """Whether the floor projection of the COM lies inside a base of support.
+    """Whether the static centre of pressure (the floor projection of the COM, moved by a
+    held load: :func:`centre_of_pressure_x`) lies inside a base of support.
 
     Parameters
     ----------
@@ -409,14 +426,18 @@ def balance(
         Base-of-support interval along x, e.g. (heel, toe) [m]; may differ per member.
     support_y : (lower, upper), optional
         Interval along y [m]; unbounded when omitted (sagittal analysis).
+    load_N, load_x : float or array (...), optional
+        Weight of a held load [N] and the x of the hands holding it [m].
 
     Returns
     -------
     Balance
     """
     com = center_of_mass(body, q)
+    weight = G * (body.mass.sum(axis=-1) + body.base_mass)
+    x = centre_of_pressure_x(com[..., 0], weight, load_N, load_x)
     lo, hi = support_x
-    margin = np.minimum(com[..., 0] - lo, hi - com[..., 0])
+    margin = np.minimum(x - lo, hi - x)
     if support_y is not None:
         lo, hi = support_y
         margin = np.minimum(margin, np.minimum(com[..., 1] - lo, hi - com[..., 1]))

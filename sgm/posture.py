@@ -44,8 +44,9 @@ class PostureAssessment:
     hand_position, com
         End-effector (mean of the load points) and whole-body COM positions [m].
     balanced, margin_m
-        Whether the COM projects inside the feet (or the seat carries weight), and the margin
-        of the COM inside the feet [m].
+        Whether the static centre of pressure (the COM, moved by the load in the hands:
+        :func:`sgm.kinematics.centre_of_pressure_x`) lies inside the feet (or the seat
+        carries weight), and its margin inside the feet [m].
     seat_force_N
         Vertical force the seat carries [N] (0 when there is no seat or after lift-off).
     extrapolated
@@ -192,7 +193,8 @@ def assess_posture(fig: Figure, q, load_N: float | np.ndarray = 0.0) -> PostureA
         ratio = np.where(tau_max > 0, np.abs(tau) / tau_max, np.inf)
     ratio = np.where(tau == 0, 0.0, ratio)  # nothing required: no strain even without strength
     hand = np.mean([point_position(fig.body, q, e) for e in fig.end_effectors], axis=0)
-    bal = balance(fig.body, q, (fig.support_x[..., 0], fig.support_x[..., 1]))
+    support = (fig.support_x[..., 0], fig.support_x[..., 1])
+    bal = balance(fig.body, q, support, load_N=load, load_x=hand[..., 0])
     return PostureAssessment(
         figure=fig.name,
         joints=fig.joint_names,

@@ -188,8 +188,9 @@ def test_a_light_lift_is_fast_and_not_slower_than_a_heavy_one(bottom_lifts):
     assert light["duration_s"] < heavy["duration_s"]
 
 
-@pytest.mark.xfail(strict=True, reason="issue 14: 3.33 s measured, the target is 3 s")
 def test_a_light_lift_from_the_bottom_shelf_takes_at_most_3_s(bottom_lifts):
+    """Issue 14: M50 lifts 10 N from the bottom shelf two-handed in at most 3 s (2.88 s
+    measured; measured 10 kg floor lifts last 2.0-2.5 s)."""
     assert bottom_lifts[10.0]["duration_s"] <= 3.0
 
 
@@ -280,3 +281,32 @@ def test_the_chair_rise_at_cl_05_ends_standing_with_the_com_over_the_feet(db):
     assert (m["max_comfort"] <= 0.5 + 1e-9).all()
     assert (m[["end_knee_deg", "end_hip_deg"]].abs() <= 10.0).all().all()
     assert (m["seat_off_margin_m"] >= 0.02).all()
+
+
+def test_the_centre_of_pressure_counts_the_load_in_the_hands():
+    """Hand-derived: a 700 N body with its centre of mass 2 cm behind the ankle holding a
+    100 N load 40 cm in front presses on the floor at (700·(−0.02) + 100·0.40) / 800 =
+    3.25 cm in front of the ankle; without the load, at the centre of mass."""
+    from sgm.kinematics import centre_of_pressure_x
+
+    assert centre_of_pressure_x(-0.02, 700.0, 100.0, 0.40) == pytest.approx(0.0325)
+    assert centre_of_pressure_x(-0.02, 700.0) == pytest.approx(-0.02)
+
+
+def test_lifts_keep_the_centre_of_pressure_in_the_functional_base_of_support(db):
+    """Issue 14 (balance, Forth et al. 2011): with ``balance_reserve`` 0.2 the centre of
+    pressure stays at least a fifth of the half-foot inside the heel and the toe at every
+    point of every shelf lift (each starts further inside); with the reserve at 0, M50 and
+    M95 come within 1.4-1.8 cm of the heel, closer than their reserve."""
+    agents = stack([agent_from_spec(a, db=db) for a in ("F05", "F50", "M50", "M95")])
+    for task in ("lift-bottom-shelf", "lift-middle-shelf-two-hands"):
+        for reserve in (0.2, 0.0):
+            r = plan(task, agents, PlannerOptions(balance_reserve=reserve))
+            heel, toe = r.figure.support_x[..., 0], r.figure.support_x[..., 1]
+            fifth = 0.2 * 0.5 * (toe - heel)
+            lowest = np.where(r.valid, r.balance_margin_m, np.inf).min(axis=1)
+            assert np.all(r.balance_margin_m[:, 0] > fifth)
+            if reserve:
+                assert np.all(lowest >= fifth - 1e-6)
+            else:
+                assert np.all(lowest[2:] < fifth[2:])

@@ -378,15 +378,16 @@ def test_a_held_step_freezes_a_pair_at_a_limit():
 
 def test_hold_stressed_smooths_a_stressed_lift(db):
     """Behaviour, measured (not a published value): F50 lifting 35 N from the bottom shelf
-    (under the paper's rules) reaches the goal with the held Reducing Moment step and aborts
-    without it, switching strategy less often on the way (53 against 168 switches); both
-    keep the comfort limit in every Available Torque step. (The case was 30 N from the middle
-    shelf before the second-pass trunk strength, 38 N before the issue-16 data; a scan of
-    the four agents, four tasks and 10-50 N on this data found it.)"""
+    at pe 0.3 (under the paper's rules) reaches the goal with the held Reducing Moment step
+    and aborts without it, switching strategy less often on the way (79 against 152
+    switches); both keep the comfort limit in every Available Torque step. (The case was pe
+    0.15 before the balance counted the load's weight, 30 N from the middle shelf before the
+    second-pass trunk strength, 38 N before the issue-16 data; a scan of the four agents,
+    four tasks, 10-50 N and pe 0.15 and 0.3 on this data found it, with 15 and 20 N.)"""
     task = load_task("lift-bottom-shelf")
     f50 = agent_from_spec("F50", db=db)
     runs = [
-        plan(task, f50, PlannerOptions.paper_rules(hold_stressed=on), load_N=35.0, pe=0.15)
+        plan(task, f50, PlannerOptions.paper_rules(hold_stressed=on), load_N=35.0, pe=0.3)
         for on in (True, False)
     ]
     held, plain = (r.summary().iloc[0] for r in runs)

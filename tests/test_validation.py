@@ -93,7 +93,7 @@ def test_planner_beats_the_1990_rules(rise1):
 @pytest.mark.xfail(
     strict=False,
     reason="issue 14 target not met: the default is further from the measured rise than "
-    "the 1990 rules at the ankle, lumbar spine and elbow (golden RMSE 10.0°, 18.2°, 35.5° "
+    "the 1990 rules at the ankle, lumbar spine and elbow (golden RMSE 10.2°, 18.0°, 35.0° "
     "against 6.9°, 16.9°, 6.8°; docs/validation.md)",
 )
 def test_planner_beats_the_1990_rules_on_every_joint(rise1):
@@ -106,9 +106,9 @@ def test_planner_beats_the_1990_rules_on_every_joint(rise1):
 def test_progress_paced_posture_moves_the_joints_together(bench, rise1):
     """Golden (``posture_pace="progress"`` on rise 1): with the posture deviation corrected
     in proportion to the hand's remaining distance, the knee no longer straightens in the
-    first third of the rise; RMSE knee 14.8°, hip 5.3°, lumbar 11.5°, shoulder 14.6°
-    (default pacing: 35.3°, 19.1°, 18.2°, 19.2°), all below the 1990 rules; the ankle
-    (13.1°) and the elbow (27.2°) are not; mean 14.4° (bounds +20 %)."""
+    first third of the rise; RMSE knee 8.9°, hip 8.8°, lumbar 7.4°, shoulder 14.6°
+    (default pacing: 34.9°, 18.9°, 18.0°, 17.9°), all below the 1990 rules; the ankle
+    (9.1°) and the elbow (15.1°) are not; mean 10.7° (bounds +20 %)."""
     import sgm
 
     fig = bench.subject_figure()
@@ -117,8 +117,8 @@ def test_progress_paced_posture_moves_the_joints_together(bench, rise1):
     assert p["status"] == "reached"
     row = bench.score(fig, trial, p["t"], p["q"])
     paper = rise1["paper_rules"]
-    golden = {"knee": 14.8, "hip": 5.3, "lumbar": 11.5, "shoulder": 14.6}
+    golden = {"knee": 8.9, "hip": 8.8, "lumbar": 7.4, "shoulder": 14.6}
     for j, value in golden.items():
         assert row[f"rmse_{j}_deg"] <= 1.2 * value, j
         assert row[f"rmse_{j}_deg"] < paper[f"rmse_{j}_deg"], j
-    assert np.mean([row[f"rmse_{j}_deg"] for j in JOINTS]) <= 1.2 * 14.4
+    assert np.mean([row[f"rmse_{j}_deg"] for j in JOINTS]) <= 1.2 * 10.7

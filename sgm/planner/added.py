@@ -87,7 +87,7 @@ def propose_recoil(ctx: PlanContext, state: PlanState, reading: Reading, earlier
     lower = _recoil_ratio(ctx, state, qr[0]) < _recoil_ratio(ctx, state, state.q) - 1e-6
     good = state.recoil & lower & (cr.comfort[0] < 1.0)
     if ctx.opt.keep_balance:
-        good &= steady(cr, state.cond)[0]
+        good &= steady(ctx, cr, state.cond)[0]
     return Proposal("recoil", "recoil", qr, cr, good[None])
 
 

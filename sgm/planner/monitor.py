@@ -11,8 +11,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from sass.strength import G
+
 from ..figure import Figure, JointStrengths
-from ..kinematics import forward_kinematics, link_coms, point_jacobian, world_point
+from ..kinematics import (
+    centre_of_pressure_x,
+    forward_kinematics,
+    link_coms,
+    point_jacobian,
+    world_point,
+)
 from ..motion import ratios
 from ..posture import required_torques, resisting, seat_force
 
@@ -47,7 +55,9 @@ class Condition:
     locked
         Stress-locked joints: r ≥ stress_lock · cl (A.2.2).
     margin_m
-        Balance: how far the centre of mass lies inside the feet [m] (< 0: outside).
+        Balance: how far the static centre of pressure (the centre of mass, moved forward by
+        the load in the hands: :func:`~sgm.kinematics.centre_of_pressure_x`) lies inside the
+        feet [m] (< 0: outside).
     """
 
     hand: np.ndarray
@@ -126,8 +136,10 @@ def condition(
     com = (links + body.base_mass[..., None] * body.base_com) / (
         body.mass.sum(-1) + body.base_mass
     )[..., None]
+    weight = G * (body.mass.sum(-1) + body.base_mass)
+    x = centre_of_pressure_x(com[..., 0], weight, load, hand[..., 0])
     lo, hi = fig.support_x[..., 0], fig.support_x[..., 1]
-    margin = np.minimum(com[..., 0] - lo, hi - com[..., 0])
+    margin = np.minimum(x - lo, hi - x)
     cl = np.asarray(comfort_level, dtype=float)
     return Condition(
         hand=hand,

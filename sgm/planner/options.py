@@ -46,9 +46,16 @@ class PlannerOptions:
         the seat [m]: the soft tissue under the pelvis lets it rock forward a few cm without
         lifting off (a modelling choice; ``sgm body torques`` uses 1 mm for a held posture).
     keep_balance
-        Refuse a goal-directed step that moves the centre of mass out over the edge of the
-        feet (while no seat carries the body): the paper's figure had no balance, but a
-        person does not lean back past the heels to lift.
+        Refuse a goal-directed step that moves the static centre of pressure (the centre of
+        mass with the load in the hands) out of the functional base of support (while no
+        seat carries the body): the paper's figure had no balance, but a person does not
+        lean back past the heels to lift.
+    balance_reserve
+        The functional base of support lies this share of the half-foot inside the heel and
+        the toe [-]: people keep their centre of pressure well inside the foot's edges
+        (voluntary limits of stability 20-59 % closer to the centre of stance than the
+        anatomical ones: Forth, Fiedler & Paloski 2011, Gait Posture 33:715-717; 0.2 is the
+        least of that range). 0: the feet's edges.
     cone_slack_deg
         How far past the cone a realised step may turn [deg] (the step is planned linearly).
     relaxed_cone_deg
@@ -160,6 +167,7 @@ class PlannerOptions:
             "smooth_share": 0.0,
             "back_lean_limit_deg": 180.0,
             "close_gain": 0.0,
+            "balance_reserve": 0.0,
         }
         return cls(**{**paper, **changes})
 
@@ -230,6 +238,7 @@ class PlannerOptions:
     moment_measure: str = "limiting"
     seat_contact_m: float = 0.03
     keep_balance: bool = True
+    balance_reserve: float = 0.2
     cone_slack_deg: float = 1.0
     relaxed_cone_deg: float = 80.0
     segment_weight: bool = True
@@ -265,6 +274,7 @@ _BOUNDS = {
     "release": (0.0, 1.0, False, False),
     "static_share": (0.0, 1.0, False, False),
     "pull_back_clearance": (0.0, 1.0, False, False),
+    "balance_reserve": (0.0, 0.9, False, False),
     "posture_gain": (0.0, 1.0, False, False),
     "upright_weight": (0.0, 100.0, False, False),
     "close_gain": (0.0, 100.0, False, False),

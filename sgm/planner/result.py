@@ -21,6 +21,7 @@ from .options import PlannerOptions
 from .outcome import Reason, Status, describe, reason_of
 from .path import smooth_path
 from .rate import PROFILES, dynamic_timing, profile_timing, static_timing
+from .strategies import reserve_m
 
 __all__ = ["PlanResult", "build_result"]
 
@@ -436,7 +437,8 @@ def smoothed(ctx, arr: dict[str, np.ndarray], valid, share: float) -> dict[str, 
     Smoothing cuts corners, and a cut corner can need more strength or balance than the
     planned one: a member keeps the smoothest of ``share``, ``share/2`` and ``share/4`` whose
     comfort stays within max(cl, its planned highest comfort) and whose balance margin stays
-    no worse than planned; a member that no share suits keeps its planned steps.
+    inside the functional base of support or no worse than planned; a member that no share
+    suits keeps its planned steps.
     """
     out = dict(arr)
     todo = np.ones(len(valid), dtype=bool)
@@ -449,7 +451,8 @@ def smoothed(ctx, arr: dict[str, np.ndarray], valid, share: float) -> dict[str, 
         comfort = np.where(valid, c.comfort.T, -np.inf).max(-1)
         margin = np.where(valid, c.margin_m.T, np.inf).min(-1)
         limit = np.maximum(ctx.cl, planned_comfort) + 1e-6
-        fine = todo & (comfort <= limit) & (margin >= np.minimum(planned_margin, 0.0) - 1e-6)
+        steady = margin >= np.minimum(planned_margin, reserve_m(ctx)) - 1e-6
+        fine = todo & (comfort <= limit) & steady
         fields = {
             "q": steps,
             "hand": c.hand,

@@ -231,10 +231,19 @@ def upright(ctx: PlanContext, qc: np.ndarray, now: np.ndarray) -> np.ndarray:
     return (lean >= limit) | (lean >= now - 1e-9)
 
 
-def steady(c: Condition, now: Condition) -> np.ndarray:
-    """Balance kept: the centre of mass stays over the feet (or the seat carries), or at
-    least does not move further out than ``now``."""
-    return (c.margin_m >= 0) | (c.margin_m >= now.margin_m) | (c.seat_N > 0)
+def reserve_m(ctx: PlanContext) -> np.ndarray:
+    """How far inside the feet's edges the functional base of support lies [m] (B,):
+    ``balance_reserve`` of half the foot's length."""
+    heel, toe = ctx.fig.support_x[..., 0], ctx.fig.support_x[..., 1]
+    return ctx.opt.balance_reserve * 0.5 * (toe - heel)
+
+
+def steady(ctx: PlanContext, c: Condition, now: Condition) -> np.ndarray:
+    """Balance kept: the centre of pressure stays inside the functional base of support
+    (:func:`reserve_m`; or the seat carries), or at least does not move further out than
+    ``now``."""
+    inside = c.margin_m >= reserve_m(ctx)
+    return inside | (c.margin_m >= now.margin_m) | (c.seat_N > 0)
 
 
 def rm_limit(ctx: PlanContext, state: PlanState, reading: Reading) -> np.ndarray:
@@ -299,7 +308,7 @@ def _weighted(ctx, state, reading, kind, w, cone, free, limit) -> Proposal:
     good = fits & closer & (cc.comfort <= limit)
     kept = None
     if opt.keep_balance:
-        kept = steady(cc, cond)
+        kept = steady(ctx, cc, cond)
         good &= kept
     good &= upright(ctx, qc, reading.lean)
     strategy = "available_torque" if kind == "available_torque" else "reducing_moment"
@@ -391,7 +400,7 @@ def propose_held(ctx, state, reading, earlier) -> Proposal | None:
         & need
     )
     if opt.keep_balance:
-        good &= steady(ch, cond)
+        good &= steady(ctx, ch, cond)
     good &= upright(ctx, qh[None], reading.lean)[0]
     return Proposal("held", "reducing_moment", qh, ch, good)
 
