@@ -5,9 +5,9 @@ the vertex (data/tasks/lift-*-shelf*.toml). With the trunk and legs upright (kne
 lumbar spine at 0), the hand on that goal and the wrist straight, each shoulder flexion fixes
 the rest: the elbow angle and the whole-body lean at the ankle that put the hand there. For
 each agent, load and shoulder angle this prints those two angles, the shoulder's ratio
-|τ|/τmax, the comfort (the highest ratio, and its joint) and how far the centre of mass
-lies inside the feet, from the condition monitor (static, the segments' weight and the
-load in one hand).
+|τ|/τmax, the comfort (the highest ratio, and its joint) and how far the centre of pressure
+(the centre of mass moved by the load) lies inside the feet, from the condition monitor
+(static, the segments' weight and the load in one hand).
 
 A higher shoulder angle needs the shoulder further back, so the load's moment arm at the
 shoulder grows with it: whether the angle fits within cl = 0.5 is a question of strength,
@@ -53,7 +53,7 @@ def reach_posture(fig, goal: np.ndarray, shoulder_deg: float) -> np.ndarray | No
 
 
 def main() -> None:
-    print("agent  load  shoulder  ankle  elbow  shoulder r  comfort (joint)  COM inside")
+    print("agent  load  shoulder  ankle  elbow  shoulder r  comfort (joint)  COP inside")
     for spec, load in CASES:
         fig = build_figure(agent_from_spec(spec), "sagittal")
         stature = float(np.asarray(fig.landmarks["vertex"])[..., 2])
