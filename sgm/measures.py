@@ -71,12 +71,13 @@ def longest_step_s(r) -> np.ndarray:
 
 
 def seat_off_margin_m(r) -> np.ndarray:
-    """How far the centre of mass lies inside the base of support at seat-off [m] (B,).
+    """How far the centre of pressure lies inside the base of support at seat-off [m] (B,).
 
     Seat-off is the first point at which the seat carries no weight (the feet carry it
-    all); the margin is the distance of the centre of mass from the nearer edge of the feet,
-    heel or toe (negative: outside). A body that rises statically must have its centre of
-    mass over the feet there, or it falls back onto the seat.
+    all); the margin is the distance of the static centre of pressure (the centre of mass,
+    moved by any load in the hands: the monitor's ``balance_margin_m``) from the nearer edge
+    of the feet, heel or toe (negative: outside). A body that rises statically must have it
+    over the feet there, or it falls back onto the seat.
 
     Parameters
     ----------
