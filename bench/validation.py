@@ -16,7 +16,8 @@ the measured start and end postures is put beside them. Printed per method and j
 joint-angle RMSE and correlation after time normalisation (101 points), the hand path's
 largest deviation and the duration ratio (planned / measured).
 
-Run ``python bench/validation.py [--mot FILE] [--comfort CL] [--csv FILE]
+Run ``python bench/validation.py [--mot FILE] [--comfort CL] [--standing knee,hip,lumbar]
+[--csv FILE]
 [--plot docs/img/validation-angles.png] [--plot-hand docs/img/validation-hand.png]``.
 """
 
@@ -45,6 +46,10 @@ SUBJECT = "male:50,stature=1.96,mass=78.2"
 FIGURE = "sagittal"
 #: Joints compared: the measured wrist is missing (LaiUhlrich2022 has no wrist_flex).
 JOINTS = ("ankle", "knee", "hip", "lumbar", "shoulder", "elbow")
+#: A rise ends when these joints are all back near standing (the knee, which finds the
+#: squats, first); ``("knee",)`` is the first segmentation, which cut the rise while the hip
+#: still extended at 76-111 °/s.
+STANDING = ("knee", "hip", "lumbar")
 #: Rising from the bottom of a squat needs the knees near 0.6-0.8 of τmax, so the rise is
 #: planned at cl 0.8 (a choice; the shipped chair rise, with its feet drawn back, runs at 0.5).
 COMFORT = 0.8
@@ -81,33 +86,42 @@ def subject_figure(spec: str = SUBJECT) -> sgm.Figure:
     return sgm.build_figure(agent_from_spec(spec), FIGURE)
 
 
-def rise_bounds(knee_deg: np.ndarray, min_bottom_deg: float = 50.0) -> list[tuple[int, int]]:
-    """(bottom, standing) frame pairs of every squat in a knee flexion trace [deg].
+def rise_bounds(
+    flexion_deg: np.ndarray, min_bottom_deg: float = 50.0, share: float = 0.02
+) -> list[tuple[int, int]]:
+    """(bottom, standing) frame pairs of every squat in flexion traces [deg] (S, k), the
+    knee's first (S,) or (S, 1) alone.
 
-    The bottom is a peak of knee flexion; standing is the first frame after it whose flexion
-    is within 2 % of the squat's excursion of the lowest flexion before the next bottom (a
-    threshold, not the minimum itself, which wanders when a stance is held still).
+    The bottom is a peak of knee flexion. Standing is the first frame by which every trace
+    has come within ``share`` of its excursion of its lowest flexion before the next bottom
+    (a threshold, not the minimum itself, which wanders when a stance is held still): with
+    the knee, hip and lumbar spine, the whole body has stood up, not the knee alone, which
+    straightens 0.1 s before the hip and the trunk (docs/validation.md).
     """
-    peaks, _ = find_peaks(knee_deg, height=min_bottom_deg, distance=50)
+    x = np.asarray(flexion_deg, dtype=float).reshape(len(flexion_deg), -1)
+    peaks, _ = find_peaks(x[:, 0], height=min_bottom_deg, distance=50)
     bounds = []
     for k, p in enumerate(peaks):
-        stop = peaks[k + 1] if k + 1 < len(peaks) else len(knee_deg)
-        low = float(knee_deg[p:stop].min())
-        level = low + 0.02 * (knee_deg[p] - low)
-        bounds.append((int(p), int(p + np.argmax(knee_deg[p:stop] <= level))))
+        seg = x[p : peaks[k + 1] if k + 1 < len(peaks) else len(x)]
+        low = seg.min(axis=0)
+        level = low + share * (seg[0] - low)
+        bounds.append((int(p), int(p + np.argmax(seg <= level, axis=0).max())))
     return bounds
 
 
-def measured_rises(fig: sgm.Figure, path: Path = DATA) -> list[Trial]:
+def measured_rises(
+    fig: sgm.Figure, path: Path = DATA, standing: Sequence[str] = STANDING
+) -> list[Trial]:
     """Every rise of a squat file, read onto ``fig`` through ``opensim-gait`` (filtered over
-    the whole file first, so that a rise has no filter edge)."""
+    the whole file first, so that a rise has no filter edge); a rise ends when each joint of
+    ``standing`` (the knee first) is back near its standing angle (:func:`rise_bounds`)."""
     m = read_motion(path, fig)
     t, q = m.motion.t[0], m.motion.q[0]
-    knee = np.degrees(q[:, fig.joint_names.index("knee")])
+    flexion = np.degrees(q[:, [fig.joint_names.index(j) for j in standing]])
     hand = point_position(fig.body, q, fig.end_effectors[0])
     return [
         Trial(f"rise {k + 1}", t[a : b + 1] - t[a], q[a : b + 1], hand[a : b + 1])
-        for k, (a, b) in enumerate(rise_bounds(knee))
+        for k, (a, b) in enumerate(rise_bounds(flexion))
     ]
 
 
@@ -185,12 +199,14 @@ def compare(
     spec: str = SUBJECT,
     only: Sequence[int] | None = None,
     comfort: float = COMFORT,
+    standing: Sequence[str] = STANDING,
 ) -> tuple[pd.DataFrame, dict]:
     """One row per trial and method (see :func:`score`), and every curve for the plots:
     ``curves[trial][method] = (t, q)``, measured included. ``only``: the trials to keep
-    (0-based, in time order; all when None); ``comfort``: the tasks' cl."""
+    (0-based, in time order; all when None); ``comfort``: the tasks' cl; ``standing``: the
+    joints that end a rise (:func:`measured_rises`)."""
     fig = subject_figure(spec)
-    trials = measured_rises(fig, path)
+    trials = measured_rises(fig, path, standing)
     if only is not None:
         trials = [trials[k] for k in only]
     plans = {
@@ -317,11 +333,17 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--mot", type=Path, default=DATA, help="the squat file (OpenSim .mot)")
     ap.add_argument("--comfort", type=float, default=COMFORT, help="the tasks' cl")
+    ap.add_argument(
+        "--standing",
+        default=",".join(STANDING),
+        help="joints that end a rise, knee first (knee: the first segmentation)",
+    )
     ap.add_argument("--csv", type=Path, default=None, help="write the per-trial table")
     ap.add_argument("--plot", type=Path, default=None, help="angles figure (PNG)")
     ap.add_argument("--plot-hand", type=Path, default=None, help="grip path figure (PNG)")
     args = ap.parse_args()
-    table, extra = compare(args.mot, comfort=args.comfort)
+    standing = tuple(args.standing.split(","))
+    table, extra = compare(args.mot, comfort=args.comfort, standing=standing)
     pd.set_option("display.width", 200)
     pd.set_option("display.max_columns", 40)
     print(table.round(3).to_string(index=False))

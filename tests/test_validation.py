@@ -42,25 +42,29 @@ def rise1(bench):
 
 
 def test_the_excerpt_has_five_rises_of_measured_length(bench):
-    """Golden: the five rises' durations [s] as segmented (knee peak to within 2 % of the
-    standing flexion), and each starts deep (knee > 75°) and ends near standing (< 10°)."""
+    """Golden: the five rises' durations [s] as segmented (knee peak until knee, hip and
+    lumbar spine are each within 2 % of their standing flexion; the knee alone gave 0.60,
+    0.56, 0.61, 0.64, 0.69 s), and each starts deep (knee > 75°) and ends standing (knee,
+    hip and lumbar spine below 8°)."""
     fig = bench.subject_figure()
     trials = bench.measured_rises(fig)
     np.testing.assert_allclose(
-        [tr.t[-1] for tr in trials], [0.60, 0.56, 0.61, 0.64, 0.69], atol=0.011
+        [tr.t[-1] for tr in trials], [0.71, 0.70, 0.74, 0.74, 0.79], atol=0.011
     )
     knee = fig.joint_names.index("knee")
     for tr in trials:
         assert np.degrees(tr.q[0, knee]) > 75.0
-        assert np.degrees(tr.q[-1, knee]) < 10.0
+        assert (np.degrees(tr.q[-1, knee : knee + 3]) < 8.0).all()
+    first = bench.measured_rises(fig, standing=("knee",))
+    assert all(a.t[-1] < b.t[-1] for a, b in zip(first, trials, strict=True))
 
 
 def test_minimum_jerk_baseline_golden(rise1):
     """Golden, from the data and the reading alone (no planner): the minimum-jerk
     interpolation's RMSE against rise 1 [deg]; it ends on the measured posture."""
     row = rise1["min_jerk"]
-    golden = {"ankle": 0.519, "knee": 5.721, "hip": 8.929, "lumbar": 6.709,
-              "shoulder": 12.145, "elbow": 3.460}  # fmt: skip
+    golden = {"ankle": 1.934, "knee": 2.695, "hip": 3.636, "lumbar": 4.257,
+              "shoulder": 3.997, "elbow": 1.464}  # fmt: skip
     for j, value in golden.items():
         assert row[f"rmse_{j}_deg"] == pytest.approx(value, abs=0.05), j
         assert row[f"end_{j}_deg"] == pytest.approx(0.0, abs=1e-9)
@@ -69,32 +73,32 @@ def test_minimum_jerk_baseline_golden(rise1):
 
 def test_planner_rmse_within_golden_bound(rise1):
     """Golden (this commit's default planner on rise 1): mean RMSE over the six joints
-    25.7°, largest hand deviation 0.11 m. The bounds are loose (+20 %, +0.1 m) so that small
+    22.5°, largest hand deviation 0.14 m. The bounds are loose (+20 %, +0.1 m) so that small
     planner changes pass and a large regression does not."""
     row = rise1["planner"]
     assert row["status"] == "reached"
     mean = np.mean([row[f"rmse_{j}_deg"] for j in JOINTS])
-    assert mean <= 1.2 * 25.7
-    assert row["hand_max_dev_m"] <= 0.11 + 0.1
+    assert mean <= 1.2 * 22.5
+    assert row["hand_max_dev_m"] <= 0.14 + 0.1
 
 
 def test_planner_beats_the_1990_rules(rise1):
     """The planner is closer to the measured rise than the paper's rules on the mean over
-    joints and on the joints that carry the rise today (knee, hip, shoulder: golden RMSE
-    34.7°, 28.0°, 21.6° against 61.5°, 48.1°, 59.0°)."""
+    joints and on the joints that carry the rise (knee, hip, lumbar spine, shoulder: golden
+    RMSE 32.2°, 16.8°, 16.7°, 20.7° against 69.3°, 58.3°, 21.7°, 71.1°)."""
     ours, paper = rise1["planner"], rise1["paper_rules"]
     assert np.mean([ours[f"rmse_{j}_deg"] for j in JOINTS]) < np.mean(
         [paper[f"rmse_{j}_deg"] for j in JOINTS]
     )
-    for j in ("knee", "hip", "shoulder"):
+    for j in ("knee", "hip", "lumbar", "shoulder"):
         assert ours[f"rmse_{j}_deg"] < paper[f"rmse_{j}_deg"], j
 
 
 @pytest.mark.xfail(
     strict=False,
-    reason="issue 14 target not met: the default is further from the measured rise than "
-    "the 1990 rules at the ankle, lumbar spine and elbow (golden RMSE 10.2°, 18.0°, 35.0° "
-    "against 6.9°, 16.9°, 6.8°; docs/validation.md)",
+    reason="issue 14 target not met: on rise 1 the default is further from the measured rise "
+    "than the 1990 rules at the ankle and the elbow (golden RMSE 9.2° and 39.3° against 8.0° "
+    "and 8.7°; over five rises only at the elbow, 34.5° against 8.0°; docs/validation.md)",
 )
 def test_planner_beats_the_1990_rules_on_every_joint(rise1):
     """Issue 14's target: a lower RMSE than the paper's rules at every joint."""
@@ -106,9 +110,9 @@ def test_planner_beats_the_1990_rules_on_every_joint(rise1):
 def test_progress_paced_posture_moves_the_joints_together(bench, rise1):
     """Golden (``posture_pace="progress"`` on rise 1): with the posture deviation corrected
     in proportion to the hand's remaining distance, the knee no longer straightens in the
-    first third of the rise; RMSE knee 8.9°, hip 8.8°, lumbar 7.4°, shoulder 14.6°
-    (default pacing: 34.9°, 18.9°, 18.0°, 17.9°), all below the 1990 rules; the ankle
-    (9.1°) and the elbow (15.1°) are not; mean 10.7° (bounds +20 %)."""
+    first third of the rise; RMSE ankle 7.0°, knee 13.3°, lumbar 5.2°, shoulder 21.1°
+    (default pacing: 9.2°, 32.2°, 16.7°, 20.7°), all below the 1990 rules; the hip (18.5°)
+    is too, the elbow (10.6° against 8.7°) is not; mean 12.6° (bounds +20 %)."""
     import sgm
 
     fig = bench.subject_figure()
@@ -117,8 +121,8 @@ def test_progress_paced_posture_moves_the_joints_together(bench, rise1):
     assert p["status"] == "reached"
     row = bench.score(fig, trial, p["t"], p["q"])
     paper = rise1["paper_rules"]
-    golden = {"knee": 8.9, "hip": 8.8, "lumbar": 7.4, "shoulder": 14.6}
+    golden = {"ankle": 7.0, "knee": 13.3, "hip": 18.5, "lumbar": 5.2, "shoulder": 21.1}
     for j, value in golden.items():
         assert row[f"rmse_{j}_deg"] <= 1.2 * value, j
         assert row[f"rmse_{j}_deg"] < paper[f"rmse_{j}_deg"], j
-    assert np.mean([row[f"rmse_{j}_deg"] for j in JOINTS]) <= 1.2 * 10.7
+    assert np.mean([row[f"rmse_{j}_deg"] for j in JOINTS]) <= 1.2 * 12.6
