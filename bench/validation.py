@@ -9,8 +9,9 @@ where each number comes from). Each rise from the bottom of a squat to standing 
 the body is the load, as in the chair rise (Lee et al. 1990, §9).
 
 For each trial the same rise is planned (the measured start posture, the measured end hand
-position, the subject's stature and mass, no load) with the current default planner, with the
-opt-in paced posture preference (``PlannerOptions(posture_pace="progress")``), and with
+position, the subject's stature and mass, no load) with the current default planner (its posture
+preference paced by the hand's progress), with the previous default's fixed pace
+(``PlannerOptions(posture_pace="fixed")``: the legs straighten first), and with
 the paper's rules (``PlannerOptions.paper_rules()``), and a minimum-jerk interpolation between
 the measured start and end postures is put beside them. Printed per method and joint: the
 joint-angle RMSE and correlation after time normalisation (101 points), the hand path's
@@ -54,18 +55,18 @@ STANDING = ("knee", "hip", "lumbar")
 #: planned at cl 0.8 (a choice; the shipped chair rise, with its feet drawn back, runs at 0.5).
 COMFORT = 0.8
 N_POINTS = 101
-METHODS = ("planner", "paced", "paper_rules", "min_jerk")
+METHODS = ("planner", "fixed", "paper_rules", "min_jerk")
 LABELS = {
     "measured": "measured (OpenCap)",
     "planner": "planner (default)",
-    "paced": "planner, posture paced (opt-in)",
+    "fixed": "planner, fixed pace (legs first)",
     "paper_rules": "1990 rules",
     "min_jerk": "minimum jerk (knows the end)",
 }
 COLOURS = {
     "measured": "black",
     "planner": "tab:blue",
-    "paced": "tab:green",
+    "fixed": "tab:green",
     "paper_rules": "tab:red",
     "min_jerk": "0.55",
 }
@@ -211,7 +212,7 @@ def compare(
         trials = [trials[k] for k in only]
     plans = {
         "planner": planned(trials, fig, sgm.PlannerOptions(), comfort),
-        "paced": planned(trials, fig, sgm.PlannerOptions(posture_pace="progress"), comfort),
+        "fixed": planned(trials, fig, sgm.PlannerOptions(posture_pace="fixed"), comfort),
         "paper_rules": planned(trials, fig, sgm.PlannerOptions.paper_rules(), comfort),
     }
     rows, curves = [], {}
@@ -257,7 +258,7 @@ def plot_angles(curves: dict, fig: sgm.Figure, out: Path) -> None:
     for ax, j in zip(axes.flat, JOINTS, strict=True):
         i = fig.joint_names.index(j)
         for per in curves.values():
-            for method in ("min_jerk", "paper_rules", "paced", "planner", "measured"):
+            for method in ("min_jerk", "paper_rules", "fixed", "planner", "measured"):
                 t, q = per[method]
                 style = "--" if method == "min_jerk" else "-"
                 width = 2.2 if method == "measured" else 1.4
@@ -305,7 +306,7 @@ def plot_hand(curves: dict, fig: sgm.Figure, out: Path) -> None:
     f, ax = plt.subplots(figsize=(6.5, 7))
     grip = fig.end_effectors[0]
     for per in curves.values():
-        for method in ("min_jerk", "paper_rules", "paced", "planner", "measured"):
+        for method in ("min_jerk", "paper_rules", "fixed", "planner", "measured"):
             q = per[method][1]
             p = point_position(fig.body, q, grip)
             style = "--" if method == "min_jerk" else "-"

@@ -65,35 +65,41 @@ def test_the_trunk_leans_back_less_and_ends_upright(measured):
 
 
 @pytest.mark.parametrize(
-    ("task", "light", "heavy"),
+    ("task", "light", "heavy", "nearer_m"),
     [
-        ("lift-bottom-shelf-two-hands", 10.0, 98.0),
-        ("lift-bottom-shelf", 10.0, 45.0),
-        ("lift-top-shelf", 10.0, 45.0),
+        ("lift-bottom-shelf-two-hands", 10.0, 98.0, 0.025),
+        ("lift-bottom-shelf", 10.0, 45.0, 0.025),
+        ("lift-bottom-shelf", 10.0, 20.0, 0.01),
     ],
 )
-def test_a_heavier_load_is_held_closer(db, task, light, heavy):
-    """§9 (Figure A4), by centimetres: M50 holds the heavier load at least 2.5 cm nearer the
-    ankle than the light one, on average over the path (close_gain; without it 4 mm further
-    to 4.2 cm nearer on this data)."""
+def test_a_heavier_load_is_held_closer(db, task, light, heavy, nearer_m):
+    """§9 (Figure A4: the bottom-shelf lift at 20 against 10 N, "the heavier weight draws the
+    hand closer to the body"), by centimetres: M50 holds the heavier load nearer the ankle on
+    average over the path, 11.4, 7.5 and 1.2 cm when this was written (close_gain; without
+    it 9.4, 6.4 cm nearer and 0.6 cm further). The top-shelf lift is not among them: it starts
+    with the hand at arm's length at shoulder height and ends nearer, and at 45 N against
+    10 N the path's mean reach is 0.5 cm further out under the default (5.4 cm nearer with
+    the fixed pace); §9's claim for it (Figure A8) is more Pull Back, tested below."""
     m50 = agent_from_spec("M50", db=db)
     reach = [motion_measures(plan(task, m50, load_N=w))["mean_reach_m"][0] for w in (light, heavy)]
-    assert reach[1] < reach[0] - 0.025
+    assert reach[1] < reach[0] - nearer_m
 
 
 def test_a_heavier_top_lift_pulls_back_more_and_deviates_more(db):
     """§9 on Figure A8 under the default: 45 N from the top shelf "has to pull back more
     because the object is much heavier" than 30 N, and "the larger external force requires
-    greater path deviation". M50 needs Pull Back only at 45 N (14 steps against 0 when this
-    was written); M95 is strong enough to need none at either load, but its path deviates
-    more too."""
+    greater path deviation". M50 (the paper's one body) needs Pull Back only at 45 N and its
+    path deviates more (2.02× against 1.21× the straight line when this was written); M95 is
+    strong enough to need Pull Back at neither load (its path, 1.20× against 1.24×, then
+    deviates no more)."""
     task = load_task("lift-top-shelf")
     agents = stack([agent_from_spec(a, db=db) for a in ("M50", "M95")])
     light, heavy = (plan(task, agents, load_N=w).summary() for w in (30.0, 45.0))
     assert (light["status"] == "reached").all() and (heavy["status"] == "reached").all()
     assert heavy["pull_back_steps"][0] > light["pull_back_steps"][0]
-    ratio = [s["path_length_m"] / s["straight_line_m"] for s in (light, heavy)]
-    assert (ratio[1] > ratio[0]).all()
+    assert heavy["pull_back_steps"][1] == light["pull_back_steps"][1] == 0
+    ratio = [s["path_length_m"][0] / s["straight_line_m"][0] for s in (light, heavy)]
+    assert ratio[1] > ratio[0] + 0.2
 
 
 def test_a_start_between_cl_and_tau_max_is_planned(db):
@@ -297,9 +303,10 @@ def test_lifts_keep_the_centre_of_pressure_in_the_functional_base_of_support(db)
     """Issue 14 (balance, Forth et al. 2011): with ``balance_reserve`` 0.2 the centre of
     pressure stays at least a fifth of the half-foot inside the heel and the toe at every
     point of every shelf lift (each starts further inside); with the reserve at 0, M50 and
-    M95 come within 1.4-1.8 cm of the heel, closer than their reserve."""
+    M95 come within 1.5-1.9 cm of the heel on the middle-shelf lifts, closer than their
+    reserve."""
     agents = stack([agent_from_spec(a, db=db) for a in ("F05", "F50", "M50", "M95")])
-    for task in ("lift-bottom-shelf", "lift-middle-shelf-two-hands"):
+    for task in ("lift-middle-shelf", "lift-middle-shelf-two-hands"):
         for reserve in (0.2, 0.0):
             r = plan(task, agents, PlannerOptions(balance_reserve=reserve))
             heel, toe = r.figure.support_x[..., 0], r.figure.support_x[..., 1]

@@ -477,3 +477,26 @@ def test_plain_api_mistakes_name_the_argument(db):
         plan("lift-top-shelf", m50, load_N=True)
     with pytest.raises(TaskError, match=r"goal = .*within ±10"):
         plan("lift-top-shelf", m50, goal=(1e308, 1e308))
+
+
+def test_a_member_too_weak_to_coordinate_straightens_the_legs_first(db):
+    """``pace_fallback``: F05 cannot finish the two-handed bottom-shelf lift with the
+    progress pace (it aborts near the goal with the ankle and shoulders at cl); replanned
+    with the fixed pace it reaches, and that member's motion is the fixed-pace plan itself,
+    while the members that reached with the progress pace keep it."""
+    agents = stack([agent_from_spec(a, db=db) for a in ("F05", "M50")])
+    task = "lift-bottom-shelf-two-hands"
+    r = plan(task, agents)
+    assert r.status.tolist() == ["reached", "reached"]
+    assert r.pace.tolist() == ["fixed", "progress"]
+    assert r.summary()["pace"].tolist() == ["fixed", "progress"]
+    alone = plan(task, agents, PlannerOptions(pace_fallback=False))
+    assert alone.status.tolist() == ["aborted", "reached"]
+    assert alone.pace.tolist() == ["progress", "progress"]
+    np.testing.assert_array_equal(r.q[1, : r.steps[1] + 1], alone.q[1, : alone.steps[1] + 1])
+    fixed = plan(task, agent_from_spec("F05", db=db), PlannerOptions(posture_pace="fixed"))
+    k = int(fixed.steps[0])
+    assert int(r.steps[0]) == k
+    np.testing.assert_allclose(r.q[0, : k + 1], fixed.q[0], atol=1e-12)
+    np.testing.assert_allclose(r.t[0, : k + 1], fixed.t[0], atol=1e-9)
+    assert plan(task, agents, PlannerOptions.paper_rules()).pace.tolist() == ["none", "none"]

@@ -92,15 +92,20 @@ class PlannerOptions:
         would take (joint-displacement discomfort, Marler et al. 2009; docs/algorithm.md).
         0 is the paper (no preference).
     posture_pace
-        How much of the joint-angle deviation one goal-directed step corrects: ``fixed``,
-        ``posture_gain`` of it whatever share of the path is left (the joints furthest from
-        neutral straighten within the first few steps); ``progress``, the share the step
-        covers of the hand's remaining distance to the goal, h / d, at most
-        ``posture_gain``, so the deviation shrinks in proportion to the distance left and
-        the joints move together over the whole motion, as in joint-interpolated
-        (posture-based) models of reaching and rising (Rosenbaum et al. 2001); the bound
-        keeps the last steps (h ≈ d) from turning the path's corner at once.
+        How much of the joint-angle deviation one goal-directed step corrects: ``progress``
+        (the default), the share the step covers of the hand's remaining distance to the
+        goal, h / d, at most ``posture_gain``, so the deviation shrinks in proportion to the
+        distance left and the joints move together over the whole motion, as in
+        joint-interpolated (posture-based) models of reaching and rising (Rosenbaum et al.
+        2001); the bound keeps the last steps (h ≈ d) from turning the path's corner at
+        once. ``fixed``, ``posture_gain`` of it whatever share of the path is left: the
+        joints furthest from neutral straighten within the first few steps (legs first).
         ``posture_gain`` still scales the upright term.
+    pace_fallback
+        A member that aborts under the ``progress`` pace is planned again with the ``fixed``
+        pace, and keeps that plan if it reaches the goal: an agent too weak for the
+        coordinated motion straightens the legs first (``PlanResult.pace`` says which
+        member used which; docs/algorithm.md).
     neutral_deg, posture_weight
         The neutral angle [deg] (unnamed dofs: 0, upright standing) and the weight of each
         dof's deviation (unnamed: 0, free); by dof name.
@@ -246,7 +251,8 @@ class PlannerOptions:
     pair_hands: bool = True
     hold_stressed: bool = True
     posture_gain: float = 0.3
-    posture_pace: str = "fixed"
+    posture_pace: str = "progress"
+    pace_fallback: bool = True
     neutral_deg: tuple[tuple[str, float], ...] = ()
     posture_weight: tuple[tuple[str, float], ...] = (
         ("ankle", 1.0),
@@ -301,6 +307,7 @@ _FLAGS = (
     "hold_stressed",
     "pull_back_first",
     "add_joints",
+    "pace_fallback",
 )
 
 

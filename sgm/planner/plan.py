@@ -17,6 +17,7 @@ inside Pull Back, over the joints of the figure — never over members.
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import time
 from collections.abc import Sequence
@@ -129,7 +130,47 @@ def plan(
     fig = build_figure(member_agent, tasks[0].figure).with_segment_weight(opt.segment_weight)
     effectors = _check_tasks(fig, tasks, opt)
     ctx, state = _setup(fig, tasks, ti, effectors, opt)
-    return _run(ctx, state, clock0)
+    ctx, arr, state = _steps(ctx, state)
+    pace = np.full(len(ti), opt.posture_pace if opt.posture_gain > 0 else "none", dtype=object)
+    again = (state.status == Status.ABORTED) & (pace == "progress") & opt.pace_fallback
+    if again.any():
+        # an agent too weak for the coordinated motion straightens the legs first
+        legs_first = dataclasses.replace(opt, posture_pace="fixed")
+        sub = build_figure(member_agent[np.flatnonzero(again)], tasks[0].figure)
+        sub = sub.with_segment_weight(opt.segment_weight)
+        _, sub_arr, sub_state = _steps(*_setup(sub, tasks, ti[again], effectors, legs_first))
+        arr, state, pace = _fall_back(arr, state, pace, again, sub_arr, sub_state)
+    result = build_result(ctx, arr, state, time.perf_counter() - clock0)
+    return dataclasses.replace(result, pace=pace.astype(str))
+
+
+def _fall_back(arr, state, pace, again, sub_arr, sub_state):
+    """The recorded points (B, S+1, ...), final state and pace of the plan with the members
+    ``again`` (B,) replaced by their fixed-pace plan where that one reached the goal; the
+    shorter record is padded with its last point (a finished member repeats its state)."""
+    use = np.flatnonzero(again)[sub_state.status == Status.REACHED]
+    if not len(use):
+        return arr, state, pace
+    keep = sub_state.status == Status.REACHED
+    length = max(arr["q"].shape[1], sub_arr["q"].shape[1])
+
+    def padded(x):
+        widths = [(0, 0), (0, length - x.shape[1])] + [(0, 0)] * (x.ndim - 2)
+        return np.pad(x, widths, mode="edge")
+
+    merged = {k: padded(v).copy() for k, v in arr.items()}
+    for k, v in sub_arr.items():
+        merged[k][use] = padded(v)[keep]
+    fields = {}
+    for f in dataclasses.fields(state):
+        mine, theirs = getattr(state, f.name), getattr(sub_state, f.name)
+        if isinstance(mine, np.ndarray) and mine.shape[:1] == again.shape:
+            mine = mine.copy()
+            mine[use] = theirs[keep]
+        fields[f.name] = mine
+    pace = pace.copy()
+    pace[use] = "fixed"
+    return merged, dataclasses.replace(state, **fields), pace
 
 
 def _as_tasks(task) -> list[Task]:
@@ -389,8 +430,10 @@ def _by_dof(fig: Figure, pairs, convert=np.asarray) -> np.ndarray:
     return np.array([float(convert(values.get(j.strength_dof, 0.0))) for j in fig.joints])
 
 
-def _run(ctx: PlanContext, state: PlanState, clock0: float) -> PlanResult:
-    """Step every member until it reaches the goal, aborts or hits its step cap."""
+def _steps(ctx: PlanContext, state: PlanState):
+    """Step every member until it reaches the goal, aborts or hits its step cap; the last
+    context (Added Joints rebinds it), the recorded points (B, S+1, ...) and the final
+    state."""
     recorder = Recorder()
     recorder.record(state.cond, state.q, np.full(len(state.q), -1))
     for k in range(ctx.max_steps):
@@ -404,7 +447,7 @@ def _run(ctx: PlanContext, state: PlanState, clock0: float) -> PlanResult:
         ctx = added.after_step(ctx, state, choice.recorded)
         recorder.record(state.cond, state.q, choice.recorded)
     finish_arrivals(ctx, state, None)
-    return build_result(ctx, recorder.arrays(), state, time.perf_counter() - clock0)
+    return ctx, recorder.arrays(), state
 
 
 def finish_arrivals(ctx: PlanContext, state: PlanState, k: int | None) -> np.ndarray:

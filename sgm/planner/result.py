@@ -113,6 +113,10 @@ class PlanResult:
         max r over the body), per member and point; ``comfort`` adds the inertial terms of
         the timing, whose peaks a smooth timing lets rise to max(cl, peak_level). None where
         the result was not planned.
+    pace
+        The posture pace each member was planned with (B,): ``progress``, ``fixed`` (the
+        legs-first plan of ``PlannerOptions.pace_fallback``, or chosen) or ``none`` (no
+        postural preference); None where the result was not planned.
     """
 
     figure: Figure
@@ -149,6 +153,7 @@ class PlanResult:
     compute_time_s: float
     added: np.ndarray | None = None
     held_comfort: np.ndarray | None = None
+    pace: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         for name, value in vars(self).items():
@@ -309,6 +314,7 @@ class PlanResult:
             "pe": float(self.pe[i]),
             "comfort_level": float(self.comfort_level[i]),
             "mode": str(self.mode[i]),
+            "pace": str(self.pace[i]) if self.pace is not None else "",
             "torque_model": self.options.torque_model,
             "steps": k,
             "duration_s": float(self.t[i, k]),
