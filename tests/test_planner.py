@@ -17,6 +17,7 @@ from sgm.planner.path import held_increment
 from sgm.planner.strategies import ratio_gradient
 from sgm.planner.task import LoadTrajectory, TaskError
 from sgm.posture import assess_posture, required_torques, resisting
+from sgm.report.paths import _member_title
 
 AT, RM, PB = (STRATEGIES.index(s) for s in ("available_torque", "reducing_moment", "pull_back"))
 
@@ -500,3 +501,5 @@ def test_a_member_too_weak_to_coordinate_straightens_the_legs_first(db):
     np.testing.assert_allclose(r.q[0, : k + 1], fixed.q[0], atol=1e-12)
     np.testing.assert_allclose(r.t[0, : k + 1], fixed.t[0], atol=1e-9)
     assert plan(task, agents, PlannerOptions.paper_rules()).pace.tolist() == ["none", "none"]
+    # the drawing's title says which member fell back
+    assert "legs first" in _member_title(r, 0) and "legs first" not in _member_title(r, 1)

@@ -242,10 +242,13 @@ def _legend(ax, handles, ncol: int = 2) -> None:
 
 def _member_title(r: PlanResult, i: int) -> str:
     s = r._summary_row(i)
+    # a member that fell back from the default's coordinated pace says so
+    legs_first = s["pace"] == "fixed" and r.options.posture_pace == "progress"
     return (
         f"{s['agent']} · {s['task']} · {s['nominal_load_N']:g} N · pe {s['pe']:g} · cl "
         f"{s['comfort_level']:g}\n{s['status']} in {s['steps']} steps, {s['duration_s']:.2f} s "
-        f"({s['mode']}), comfort held {s['max_held_comfort']:.2f}, moving "
+        f"({s['mode']}{', legs first' if legs_first else ''}), comfort held "
+        f"{s['max_held_comfort']:.2f}, moving "
         f"{s['max_comfort']:.2f}, limiting {s['limiting_joint']}"
     )
 
