@@ -150,3 +150,14 @@ def test_unreachable_goal_names_the_task_field(tmp_path):
     r = CliRunner().invoke(main, ["plan", str(task), "--agent", "M50", "--out", str(out)])
     assert r.exit_code == 2
     assert "[goal] position" in r.output and "out of reach" in r.output
+
+
+def test_plan_says_when_a_member_fell_back_to_legs_first(tmp_path):
+    """F05 reaches the two-handed bottom-shelf lift only with the fixed pace (the default's
+    fallback): the printed summary and summary.json say so."""
+    out = tmp_path / "f05"
+    res = run("plan", "lift-bottom-shelf-two-hands", "--agent", "F05", "--out", str(out))
+    assert res.exit_code == 0, res.output
+    assert "reached: goal reached in" in res.output and "legs first" in res.output
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["pace"] == "fixed" and summary["option_posture_pace"] == "progress"
