@@ -195,12 +195,10 @@ def _summary_text(row: dict, out_dir: Path) -> str:
     counts = ", ".join(f"{s} {row[s + '_steps']}" for s in STRATEGIES if row[s + "_steps"])
     pc = row["min_percent_capable"]
     capable = "% capable n/a" if pc is None else f"min {pc:.1f} % capable"
-    fell_back = row["pace"] == "fixed" and row["option_posture_pace"] == "progress"
-    legs_first = " (legs first: the coordinated pace aborted)" if fell_back else ""
     return (
         f"{row['agent']} · {row['task']} · {row['nominal_load_N']:g} N · pe {row['pe']:g} · "
         f"cl {row['comfort_level']:g} · {row['mode']} · torques: {row['torque_model']}\n"
-        f"{row['status']}: {row['reason']}{legs_first}\n"
+        f"{row['status']}: {row['reason']}\n"
         f"{row['steps']} steps, {row['duration_s']:.2f} s of motion, hand path "
         f"{row['path_length_m']:.2f} m (straight line {row['straight_line_m']:.2f} m)\n"
         f"strategies: {counts}; {row['strategy_switches']} switches\n"

@@ -154,10 +154,11 @@ def test_unreachable_goal_names_the_task_field(tmp_path):
 
 def test_plan_says_when_a_member_fell_back_to_legs_first(tmp_path):
     """F05 reaches the two-handed bottom-shelf lift only with the fixed pace (the default's
-    fallback): the printed summary and summary.json say so."""
+    fallback): the printed summary and summary.json's reason and pace say so."""
     out = tmp_path / "f05"
     res = run("plan", "lift-bottom-shelf-two-hands", "--agent", "F05", "--out", str(out))
     assert res.exit_code == 0, res.output
     assert "reached: goal reached in" in res.output and "legs first" in res.output
     summary = json.loads((out / "summary.json").read_text())
     assert summary["pace"] == "fixed" and summary["option_posture_pace"] == "progress"
+    assert summary["reason"].endswith("legs first (the coordinated pace aborted)")

@@ -491,6 +491,8 @@ def test_a_member_too_weak_to_coordinate_straightens_the_legs_first(db):
     assert r.status.tolist() == ["reached", "reached"]
     assert r.pace.tolist() == ["fixed", "progress"]
     assert r.summary()["pace"].tolist() == ["fixed", "progress"]
+    assert r.reason[0].endswith("legs first (the coordinated pace aborted)")
+    assert "legs first" not in r.reason[1]
     alone = plan(task, agents, PlannerOptions(pace_fallback=False))
     assert alone.status.tolist() == ["aborted", "reached"]
     assert alone.pace.tolist() == ["progress", "progress"]

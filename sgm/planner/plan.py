@@ -53,6 +53,9 @@ from .task import Task, TaskError, load_task, shipped_tasks
 
 __all__ = ["PlannerOptions", "plan"]
 
+#: Added to the reason of a member that reached the goal only with the fixed pace.
+LEGS_FIRST = ", legs first (the coordinated pace aborted)"
+
 
 _TASK_OVERRIDES = {
     "load_N": "load_N",
@@ -141,7 +144,9 @@ def plan(
         _, sub_arr, sub_state = _steps(*_setup(sub, tasks, ti[again], effectors, legs_first))
         arr, state, pace = _fall_back(arr, state, pace, again, sub_arr, sub_state)
     result = build_result(ctx, arr, state, time.perf_counter() - clock0)
-    return dataclasses.replace(result, pace=pace.astype(str))
+    fell_back = again & (pace == "fixed")
+    reason = np.where(fell_back, np.char.add(result.reason.astype(str), LEGS_FIRST), result.reason)
+    return dataclasses.replace(result, pace=pace.astype(str), reason=reason)
 
 
 def _fall_back(arr, state, pace, again, sub_arr, sub_state):
