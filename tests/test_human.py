@@ -195,8 +195,8 @@ def test_a_light_lift_is_fast_and_not_slower_than_a_heavy_one(bottom_lifts):
 
 
 def test_a_light_lift_from_the_bottom_shelf_takes_at_most_3_s(bottom_lifts):
-    """Issue 14: M50 lifts 10 N from the bottom shelf two-handed in at most 3 s (2.88 s
-    measured; measured 10 kg floor lifts last 2.0-2.5 s)."""
+    """Issue 14: M50 lifts 10 N from the bottom shelf two-handed in at most 3 s (2.34 s
+    when this was written; measured 10 kg floor lifts last 2.0-2.5 s)."""
     assert bottom_lifts[10.0]["duration_s"] <= 3.0
 
 
@@ -302,12 +302,18 @@ def test_the_centre_of_pressure_counts_the_load_in_the_hands():
 def test_lifts_keep_the_centre_of_pressure_in_the_functional_base_of_support(db):
     """Issue 14 (balance, Forth et al. 2011): with ``balance_reserve`` 0.2 the centre of
     pressure stays at least a fifth of the half-foot inside the heel and the toe at every
-    point of every shelf lift (each starts further inside); with the reserve at 0, M50 and
-    M95 come within 1.5-1.9 cm of the heel on the middle-shelf lifts, closer than their
-    reserve."""
+    point of the bottom- and middle-shelf lifts (each starts further inside); with the
+    reserve at 0, M50 and M95 come within 1.5-1.9 cm of the heel on the middle-shelf lifts,
+    closer than their reserve (on the bottom shelf, with the progress pace, M95 stays 0.1 cm
+    outside its reserve even without it, so that shelf checks the reserve only)."""
     agents = stack([agent_from_spec(a, db=db) for a in ("F05", "F50", "M50", "M95")])
-    for task in ("lift-middle-shelf", "lift-middle-shelf-two-hands"):
-        for reserve in (0.2, 0.0):
+    for task, reserves in (
+        ("lift-bottom-shelf", (0.2,)),
+        ("lift-bottom-shelf-two-hands", (0.2,)),
+        ("lift-middle-shelf", (0.2, 0.0)),
+        ("lift-middle-shelf-two-hands", (0.2, 0.0)),
+    ):
+        for reserve in reserves:
             r = plan(task, agents, PlannerOptions(balance_reserve=reserve))
             heel, toe = r.figure.support_x[..., 0], r.figure.support_x[..., 1]
             fifth = 0.2 * 0.5 * (toe - heel)

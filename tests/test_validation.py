@@ -2,9 +2,9 @@
 
 The measured squats are OpenCap's ``squats1`` (Uhlrich et al. 2023, PLoS Comput Biol 19(10):
 e1011462), from github.com/stanfordnmbl/opencap-processing (Apache-2.0); the excerpt and its
-sources are in tests/data/validation/. One rise is planned here (``bench/validation.py``
-plans all five). Every number below is a regression ("golden") value computed by
-``bench/validation.py`` on this data, not a published one.
+sources are in tests/data/validation/. The first rise is planned for most checks, all five
+for issue 14's target (as ``bench/validation.py`` does). Every number below is a regression
+("golden") value computed by ``bench/validation.py`` on this data, not a published one.
 """
 
 from __future__ import annotations
