@@ -505,3 +505,20 @@ def test_a_member_too_weak_to_coordinate_straightens_the_legs_first(db):
     assert plan(task, agents, PlannerOptions.paper_rules()).pace.tolist() == ["none", "none"]
     # the drawing's title says which member fell back
     assert "legs first" in _member_title(r, 0) and "legs first" not in _member_title(r, 1)
+
+
+def test_a_start_beyond_strength_is_not_planned_again(db, monkeypatch):
+    """``pace_fallback`` replans only members that took a step: F05's one-handed top-shelf
+    start needs more than τmax (aborted at step 0), which no pace changes, so the plan is set
+    up once."""
+    import importlib
+
+    planning = importlib.import_module("sgm.planner.plan")  # the module, not the function
+    calls = []
+    setup = planning._setup
+    monkeypatch.setattr(planning, "_setup", lambda *a: calls.append(1) or setup(*a))
+    r = plan("lift-top-shelf", agent_from_spec("F05", db=db))
+    assert r.reason_code[0] == "overloaded" and r.steps[0] == 0
+    assert len(calls) == 1
+    plan("lift-bottom-shelf-two-hands", agent_from_spec("F05", db=db))
+    assert len(calls) == 3  # aborted after its first steps: planned again, legs first

@@ -106,9 +106,10 @@ class PlannerOptions:
         pace, and keeps that plan if it reaches the goal: an agent too weak for the
         coordinated motion straightens the legs first (``PlanResult.pace`` says which
         member used which, and such a member's reason ends "legs first"; docs/algorithm.md).
-        Every aborted member is planned again, which costs its planning time once more; a
-        member stopped by its step cap is not, and one whose second plan fails keeps the
-        first. No effect under the ``fixed`` pace or with ``posture_gain`` 0.
+        Every member aborted after its first step is planned again, which costs its planning
+        time once more; a member aborted at its start (beyond τmax, out of reach) or stopped
+        by its step cap is not, and one whose second plan fails keeps the first. No effect
+        under the ``fixed`` pace or with ``posture_gain`` 0.
     neutral_deg, posture_weight
         The neutral angle [deg] (unnamed dofs: 0, upright standing) and the weight of each
         dof's deviation (unnamed: 0, free); by dof name.

@@ -135,7 +135,9 @@ def plan(
     ctx, state = _setup(fig, tasks, ti, effectors, opt)
     ctx, arr, state = _steps(ctx, state)
     pace = np.full(len(ti), opt.posture_pace if opt.posture_gain > 0 else "none", dtype=object)
-    again = (state.status == Status.ABORTED) & (pace == "progress") & opt.pace_fallback
+    # a member stopped before its first step (its start) would stop there with any pace
+    aborted = (state.status == Status.ABORTED) & (state.steps > 0)
+    again = aborted & (pace == "progress") & opt.pace_fallback
     if again.any():
         # an agent too weak for the coordinated motion straightens the legs first
         legs_first = dataclasses.replace(opt, posture_pace="fixed")
