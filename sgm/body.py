@@ -135,6 +135,11 @@ class Body:
         return len(self.names)
 
     @property
+    def total_mass(self) -> np.ndarray:
+        """The whole body's mass [kg] (batch shape): the links and the base."""
+        return self.mass.sum(axis=-1) + self.base_mass
+
+    @property
     def batch_shape(self) -> tuple[int, ...]:
         """Broadcast shape of the leading (per-body) axes of all arrays."""
         return np.broadcast_shapes(

@@ -277,7 +277,7 @@ def center_of_mass(body: Body, q: ArrayLike) -> np.ndarray:
     """Whole-body centre of mass including the base link, shape (..., 3) [m]."""
     links = np.einsum("...n,...ni->...i", body.mass, link_com_positions(body, q))
     base = body.base_mass[..., None] * body.base_com
-    total = body.mass.sum(axis=-1) + body.base_mass
+    total = body.total_mass
     return (links + base) / total[..., None]
 
 
@@ -434,7 +434,7 @@ def balance(
     Balance
     """
     com = center_of_mass(body, q)
-    weight = G * (body.mass.sum(axis=-1) + body.base_mass)
+    weight = G * body.total_mass
     x = centre_of_pressure_x(com[..., 0], weight, load_N, load_x)
     lo, hi = support_x
     margin = np.minimum(x - lo, hi - x)

@@ -170,7 +170,7 @@ def seat_force(
     w = 1.0 / np.maximum(resisting(fig.tau_max(q), tau0), 1e-6) ** 2
     f = np.sum(w * tau0 * a, -1) / np.maximum(np.sum(w * a * a, -1), 1e-12)
     # the feet must still push down, not pull: at most the weight that loads the body
-    body_weight = -GRAVITY[2] * (fig.body.mass.sum(-1) + fig.body.base_mass)
+    body_weight = -GRAVITY[2] * fig.body.total_mass
     weight = (body_weight if fig.segment_weight else 0.0) + np.asarray(load_N)
     link, offset = fig.body.points[fig.seat]
     gap = world_point(frames, link, offset)[..., 2] - fig.seat_height_m

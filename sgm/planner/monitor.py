@@ -133,10 +133,9 @@ def condition(
         hand = np.mean([world_point(frames, *body.points[e]) for e in effectors], axis=0)
         jac = np.zeros((*hand.shape, body.n_dof))
     links = np.einsum("...n,...ni->...i", body.mass, link_coms(body, frames))
-    com = (links + body.base_mass[..., None] * body.base_com) / (
-        body.mass.sum(-1) + body.base_mass
-    )[..., None]
-    weight = G * (body.mass.sum(-1) + body.base_mass)
+    mass = body.total_mass
+    com = (links + body.base_mass[..., None] * body.base_com) / mass[..., None]
+    weight = G * mass
     x = centre_of_pressure_x(com[..., 0], weight, load, hand[..., 0])
     lo, hi = fig.support_x[..., 0], fig.support_x[..., 1]
     margin = np.minimum(x - lo, hi - x)

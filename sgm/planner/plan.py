@@ -155,10 +155,10 @@ def _fall_back(arr, state, pace, again, sub_arr, sub_state):
     """The recorded points (B, S+1, ...), final state and pace of the plan with the members
     ``again`` (B,) replaced by their fixed-pace plan where that one reached the goal; the
     shorter record is padded with its last point (a finished member repeats its state)."""
-    use = np.flatnonzero(again)[sub_state.status == Status.REACHED]
+    keep = sub_state.status == Status.REACHED
+    use = np.flatnonzero(again)[keep]
     if not len(use):
         return arr, state, pace
-    keep = sub_state.status == Status.REACHED
     length = max(arr["q"].shape[1], sub_arr["q"].shape[1])
 
     def padded(x):
@@ -345,7 +345,7 @@ def _setup(fig: Figure, tasks, ti, effectors, opt: PlannerOptions):
     goal = _goals(fig, tasks, ti, effectors, hand0)
     zeros = np.zeros(b)
     load = load_at(tasks, ti, hand0, zeros, zeros)
-    weight_N = -GRAVITY[2] * (body.mass.sum(-1) + body.base_mass)
+    weight_N = -GRAVITY[2] * body.total_mass
     ctx = PlanContext(
         fig=fig,
         tasks=tuple(tasks),
