@@ -75,6 +75,15 @@ def validate(workbooks: tuple[Path, ...], data_dir: Path | None) -> None:
         raise WorkbookError(problems)
     counts = ", ".join(f"{v} {k}" for k, v in db.counts.items())
     click.echo(f"OK: {counts} ({db.folder}); {LOWBACK}: {note}")
+    if db.stale:
+        # an edited curve: every agent but paper1990 stands; that one is refused until rebuilt
+        click.echo(
+            f"warning: the paper1990 agent no longer gives Figure 2 and is refused until its "
+            f"multipliers are rebuilt ({len(db.stale)} value(s)):",
+            err=True,
+        )
+        for p in db.stale:
+            click.echo(f"  {p}", err=True)
 
 
 def _check_lowback(named: Path | None, data_dir: Path | None, problems: list) -> str:

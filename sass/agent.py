@@ -457,6 +457,11 @@ def agent_from_spec(spec: str, *, db: Database | None = None) -> Agent:
         kw.update(sex=SEX_WORDS[sex.lower()], percentile=percentile)
         kw["name"] = spec
     elif head in db.agents:
+        if head == "paper1990" and db.stale:
+            raise AgentSpecError(
+                f"agent {spec!r}: refused, its stored multipliers no longer give Figure 2 of "
+                "the paper with these workbooks: " + "; ".join(str(p) for p in db.stale)
+            )
         row = db.agents[head]
         kw.update(
             sex=row.sex,

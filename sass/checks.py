@@ -1,7 +1,7 @@
 """Checks of a built database that need its strength evaluated, not only its cells read.
 
-:func:`database_problems` runs after the records are built (:func:`sass.database.build_database`)
-and before anyone can use them:
+:func:`sass.database.build_database` runs these after the records are built and before
+anyone can use them:
 
 - **τmax > 0 over the whole range of motion** (docs/sass.md): every muscle group is evaluated
   with the one strength path (:mod:`sass.resolved`) over its DOF's range of motion, for the
@@ -13,6 +13,9 @@ and before anyone can use them:
 - **The paper1990 agent reproduces Figure 2**: its multipliers in ``agents.xlsx`` are stored,
   not derived, so its τmax at each Figure 2 posture must equal ``strength.xlsx!paper1990`` to
   the printed precision (0.005 ft·lb), else both cells are named with the multiplier expected.
+  A curve edited for one's own population leaves that agent stale without making the rest
+  of the database wrong: the database loads, ``sass validate`` warns, and the agent itself
+  is refused (:attr:`sass.database.Database.stale`).
 """
 
 from __future__ import annotations
@@ -98,11 +101,6 @@ def members(db: Database, rows: list[tuple[str, str, str, float, float, str, dic
         multiplier=mult,
         residual=np.ones_like(mult),
     )
-
-
-def database_problems(db: Database, tables: dict[str, dict[str, Table]], rows: ModelRows):
-    """Every problem of :func:`positive_strength_problems` and :func:`paper1990_problems`."""
-    return [*positive_strength_problems(db, rows), *paper1990_problems(db, tables)]
 
 
 def _population(db: Database) -> Members:

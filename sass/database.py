@@ -16,7 +16,7 @@ import hashlib
 import os
 import weakref
 from collections.abc import Mapping
-from dataclasses import dataclass, field, fields, is_dataclass
+from dataclasses import dataclass, field, fields, is_dataclass, replace
 from functools import cached_property, lru_cache
 from pathlib import Path
 from types import MappingProxyType
@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from .builder import AGENT_NAME, Builder
-from .checks import database_problems
+from .checks import paper1990_problems, positive_strength_problems
 from .errors import Problem, UnknownNameError, WorkbookError
 from .figure import FigureSpec
 from .paths import default_data_dir
@@ -91,6 +91,9 @@ class Database:
     counts: dict[str, int] = field(default_factory=dict)
     #: SHA-256 (hex) of each workbook's bytes, by file name; what pickling checks.
     digest: dict[str, str] = field(default_factory=dict)
+    #: Why the ``paper1990`` agent no longer gives Figure 2 (its stored multipliers against
+    #: edited curves or Figure 2 values), or empty; that agent is refused while it is stale.
+    stale: tuple[Problem, ...] = ()
 
     def __post_init__(self):
         # The database is cached and shared by every caller of load_database(): its mappings
@@ -290,12 +293,14 @@ def build_database(paths: dict[str, Path]) -> Database:
         digest={name: _sha256(p) for name, p in paths.items()},
         **parts,
     )
-    # what needs the strength evaluated: tau_max > 0 over every range of motion, and the
-    # stored paper1990 multipliers against Figure 2
-    problems = database_problems(db, tables, builder.model_rows)
+    # what needs the strength evaluated: tau_max > 0 over every range of motion
+    problems = positive_strength_problems(db, builder.model_rows)
     if problems:
         raise WorkbookError(problems)
-    return db
+    # the stored paper1990 multipliers against Figure 2: an edited curve leaves that agent
+    # stale, which only its users need to hear of (sass.agent refuses it; validate warns)
+    stale = paper1990_problems(db, tables)
+    return replace(db, stale=tuple(stale)) if stale else db
 
 
 def _sha256(path: Path) -> str:

@@ -9,7 +9,7 @@ import sys
 import numpy as np
 import pytest
 
-from _workbooks import append_rows, cell, edit
+from _workbooks import append_rows, cell, edit, header_cell, q_of
 from sass import WorkbookError, load_database
 
 
@@ -158,6 +158,19 @@ def test_every_shipped_curve_is_positive_over_its_range(db):
     assert positive_strength_problems(db, {}) == []
 
 
+def stale_paper1990(folder) -> str:
+    """The database loads; the paper1990 agent alone is refused, and the message is returned."""
+    from sass import agent_from_spec
+    from sass.errors import AgentSpecError
+
+    db = load_database(folder)
+    agent_from_spec("M50", db=db)  # every other agent stands
+    with pytest.raises(AgentSpecError) as e:
+        agent_from_spec("paper1990", db=db)
+    assert [str(p) for p in db.stale] and all(str(p) in str(e.value) for p in db.stale)
+    return str(e.value)
+
+
 def test_paper1990_stale_against_figure2_is_refused_naming_both_cells(data_copy):
     """Lee et al. 1990 Figure 2: elbow flexion 14.57 ft·lb; edited to 20 without rebuilding
     the agent's stored multiplier, both cells are named with the multiplier that agrees."""
@@ -166,9 +179,7 @@ def test_paper1990_stale_against_figure2_is_refused_naming_both_cells(data_copy)
     )
     mult = cell(data_copy, "agents.xlsx", "agents", "elbow_flexion_ratio", name="paper1990")
     edit(data_copy, "strength.xlsx", "paper1990", {fig: 20.0})
-    with pytest.raises(WorkbookError) as e:
-        load_database(data_copy)
-    text = str(e.value)
+    text = stale_paper1990(data_copy)
     assert f"strength.xlsx!paper1990!{fig}" in text and f"agents.xlsx!agents!{mult}" in text
     assert "14.57 ft-lb" in text and "20.00 ft-lb" in text
 
@@ -176,9 +187,37 @@ def test_paper1990_stale_against_figure2_is_refused_naming_both_cells(data_copy)
 def test_paper1990_multiplier_edited_alone_is_refused(data_copy):
     mult = cell(data_copy, "agents.xlsx", "agents", "wrist_extension_ratio", name="paper1990")
     edit(data_copy, "agents.xlsx", "agents", {mult: 1.0})
-    with pytest.raises(WorkbookError) as e:
-        load_database(data_copy)
-    assert f"agents.xlsx!agents!{mult}" in str(e.value) and "wrist_extension" in str(e.value)
+    text = stale_paper1990(data_copy)
+    assert f"agents.xlsx!agents!{mult}" in text and "wrist_extension" in text
+
+
+def test_an_edited_curve_leaves_only_paper1990_stale(data_copy):
+    """A user's edit of a grid (shoulder flexion of men 18-25, halved) changes M50's strength
+    and leaves the database usable; only paper1990, calibrated on the old grid, is refused."""
+    from openpyxl import load_workbook
+
+    from sass import agent_from_spec
+
+    q = q_of(load_database(), shoulder=30, elbow=30)
+    before = agent_from_spec("M50").tau_max("shoulder", "flexion", q)
+    col = header_cell(data_copy, "strength.xlsx", "grids", "tau_Nm")
+    wb = load_workbook(data_copy / "strength.xlsx", read_only=True)
+    rows = wb["grids"].iter_rows(values_only=True)
+    heads = list(next(rows))
+    pick = ("dof", "direction", "sex", "age_group")
+    halved = {
+        f"{col}{n}": row[heads.index("tau_Nm")] / 2
+        for n, row in enumerate(rows, start=2)
+        if tuple(row[heads.index(k)] for k in pick) == ("shoulder", "flexion", "M", "18-25")
+    }
+    wb.close()
+    assert halved
+    edit(data_copy, "strength.xlsx", "grids", halved)
+    after = agent_from_spec("M50", db=load_database(data_copy)).tau_max("shoulder", "flexion", q)
+    assert after == pytest.approx(before / 2, rel=1e-9)
+    assert "shoulder_flexion" in stale_paper1990(data_copy)
+    code, out = validate(data_copy)  # the data author hears of it, and may go on
+    assert code == 0 and "OK:" in out and "warning: the paper1990 agent" in out
 
 
 def test_the_shipped_paper1990_agent_agrees_with_figure2(db):

@@ -304,10 +304,10 @@ def test_two_dimensional_grid_from_a_workbook(data_copy):
     assert any("counts the shoulder dependence twice" in p for p in problems(data_copy))
 
     assert delete_rows(data_copy, "strength.xlsx", "neighbours", dof="elbow") > 0
-    # the new elbow model no longer gives Figure 2 through paper1990's stored multipliers
-    assert any("paper1990 agent's elbow_flexion" in p for p in problems(data_copy))
-    assert delete_rows(data_copy, "agents.xlsx", "agents", name="paper1990") == 1
+    # the new elbow model no longer gives Figure 2 through paper1990's stored multipliers:
+    # that agent alone is stale (refused when asked for), the rest of the database stands
     db = load_database(data_copy)
+    assert any("paper1990 agent's elbow_flexion" in str(p) for p in db.stale)
     a = agent_from_spec("F50", db=db)
     for (own, nb), tau in points.items():
         s = a.strength("elbow", "flexion", q_of(db, shoulder=nb, elbow=own))

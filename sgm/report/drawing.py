@@ -295,8 +295,10 @@ def draw_timeline(ax, cmp: Comparison, members: Sequence[int] | None = None) -> 
         k = int(r.steps[m])
         t = r.t[m, : k + 1]
         strat = r.strategy[m, 1 : k + 1]
+        # runs of one strategy; a member stopped at its start has none
         starts = np.r_[0, np.flatnonzero(np.diff(strat)) + 1] if k else np.array([], int)
-        for a, b in zip(starts, [*starts[1:], k], strict=True):
+        ends = np.r_[starts[1:], k] if k else np.array([], int)
+        for a, b in zip(starts, ends, strict=True):
             name = STRATEGIES[int(strat[a])]
             used.add(name)
             ax.broken_barh(
