@@ -124,6 +124,20 @@ def test_pdf_pages_hold_agents_and_summary_numbers(cmp):
     assert "ankle" in text[titles.index("Ratio against time per joint")]
 
 
+def test_pdf_of_an_agent_that_cannot_start():
+    """F05 needs 1.25 of her shoulder strength at the top shelf's start with 30 N: aborted at
+    step 0, she still gets her rows, her status on the timeline and her reason."""
+    from pypdf import PdfReader
+
+    cmp = c.compare_agents("lift-top-shelf", ["F05", "M95"], load_N=30.0)
+    assert cmp.result.steps[0] == 0 and cmp.result.status[0] == "aborted"
+    titles = page_titles(cmp)
+    text = [p.extract_text() for p in PdfReader(io.BytesIO(report_pdf(cmp))).pages]
+    assert len(text) == len(titles)
+    assert "aborted (0 steps)" in text[titles.index("Strategy timeline")]
+    assert "1.25" in text[1] and "shoulder" in text[1]
+
+
 def test_population_report_shows_distributions():
     from pypdf import PdfReader
 
