@@ -133,13 +133,15 @@ def plan_cmd(
     from sgm.planner import PlannerOptions, Reason, load_task, plan
     from sgm.report import path_figure
 
-    out_dir = check_out_folder(out_text, OUTPUTS, "--out", force=force)
-    if bvh_path is not None:
-        refuse_existing(bvh_path, force, "--bvh")
     load_N = None if load_text is None else parse_load(load_text)
     task = _with_options(load_task(task_name), load_N, pe, comfort, hands, static)
     db = database(data_dir)
     agent = agent_from_spec(spec, db=db)
+    # the inputs first: an earlier plan in --out is not the first thing to hear of when an
+    # option is wrong too
+    out_dir = check_out_folder(out_text, OUTPUTS, "--out", force=force)
+    if bvh_path is not None:
+        refuse_existing(bvh_path, force, "--bvh")
     if paper_model:
         options = PlannerOptions.lee1990()
     else:

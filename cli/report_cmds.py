@@ -10,7 +10,16 @@ from pathlib import Path
 
 import click
 
-from .params import CliError, Number, data_option, database, parse_load, refuse_existing, to_json
+from .params import (
+    CliError,
+    Number,
+    data_option,
+    database,
+    parse_load,
+    refuse_existing,
+    split_agents,
+    to_json,
+)
 from .params import write_text_atomic as _write
 from .plan_cmds import EXIT_NOT_REACHED, UNIT, _with_options
 
@@ -61,19 +70,28 @@ def _outputs(report, csv, xlsx, force, task_source) -> dict[str, Path]:
 
 
 def _agents(spec, population, seed, sex, age, db):
-    from sass.agent import sample_population
+    from sass.agent import agent_from_spec, sample_population
 
     if (spec is None) == (population is None):
         raise click.UsageError("give either --agents or --population")
     if population is None:
-        return [a for a in spec.split(",") if a.strip()], False
+        specs = split_agents(spec)
+        for s in specs:  # each spec checked here, before any output or plan
+            agent_from_spec(s, db=db)
+        return specs, False
     sexes = {"F": ("F",), "M": ("M",), "both": ("F", "M")}[sex]
     return sample_population(population, seed, sexes=sexes, ages=(age,), db=db), True
 
 
 @click.command(name="compare")
 @click.argument("task_arg", metavar="TASK")
-@click.option("--agents", "spec", default=None, help="Agent specs, comma-separated: F05,M95.")
+@click.option(
+    "--agents",
+    "spec",
+    default=None,
+    help="Agent specs, comma-separated: F05,M95 or F05,male:50,age=55-65 (a key=value part "
+    "belongs to the spec before it).",
+)
 @click.option(
     "--population", type=click.IntRange(1, 2000), default=None, help="Sample N agents instead."
 )
@@ -167,7 +185,6 @@ def compare_cmd(
     if not (report or csv or xlsx or as_json):
         raise click.UsageError("nothing to write: give --report, --csv, --xlsx or --json")
     task = load_task(task_arg)
-    outs = _outputs(report, csv, xlsx, force, task.source)
     try:
         header = read_header(
             header_file,
@@ -184,10 +201,12 @@ def compare_cmd(
     )
     db = database(data_dir)
     agents, sampled = _agents(spec, population, seed, sex, age, db)
+    loads_N = _loads(loads_text)
+    # every input is checked before the outputs are: an existing output is not the first
+    # thing to hear of when an option is wrong too
+    outs = _outputs(report, csv, xlsx, force, task.source)
     options = PlannerOptions.lee1990() if paper_model else PlannerOptions()
-    result = cmp_.compare_agents(
-        task, agents, options, loads_N=_loads(loads_text), db=db, population=sampled
-    )
+    result = cmp_.compare_agents(task, agents, options, loads_N=loads_N, db=db, population=sampled)
     if max_load:
         with _bar(quiet, cmp_.max_load_rounds(), "scanning and bisecting loads") as bar:
             ml = cmp_.max_acceptable_load(result.task, result.agents, options, progress=bar.update)

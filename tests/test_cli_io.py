@@ -23,6 +23,14 @@ def result_dir(tmp_path_factory):
     return out
 
 
+@pytest.mark.parametrize("kind", ["bvh", "mot"])
+def test_export_makes_its_folder_and_leaves_no_temporary_file(result_dir, tmp_path, kind):
+    target = tmp_path / "new" / "deeper" / f"m.{kind}"
+    r = CliRunner().invoke(main, ["export", kind, str(result_dir), "-o", str(target)])
+    assert r.exit_code == 0, r.output
+    assert target.stat().st_size > 0 and [p.name for p in target.parent.iterdir()] == [target.name]
+
+
 def test_export_and_assess_round_trip(result_dir, tmp_path):
     run = CliRunner()
     bvh, mot = tmp_path / "m.bvh", tmp_path / "m.mot"

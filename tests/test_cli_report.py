@@ -265,3 +265,16 @@ def test_max_load_in_the_summary_csv_and_the_text(tmp_path):
         star = "" if row.max_load_monotone else " *"
         assert f"{float(row.max_load_N):.1f}{star}" in page
         assert (f"* {row.agent}: not monotone" in page) != bool(row.max_load_monotone)
+
+
+def test_compare_takes_full_agent_specs(tmp_path):
+    """``--agents`` splits as ``sass show`` does: a key=value part belongs to the spec before
+    it, so an older worker is compared by name; an empty list is one usage error."""
+    out = tmp_path / "old.csv"
+    r = run("compare", TASK, "--agents", "M50,male:50,age=55-65", "--csv", str(out), "--quiet")
+    assert r.exit_code == 0, r.output
+    summary = pd.read_csv(tmp_path / "old-summary.csv")
+    assert summary.agent.tolist() == ["M50", "male:50,age=55-65"]
+    assert summary.age.tolist() == ["18-25", "55-65"]
+    r = CliRunner().invoke(main, ["compare", TASK, "--agents", "", "--csv", str(out)])
+    assert r.exit_code == 2 and "--agents" in r.output and "Traceback" not in r.output

@@ -22,6 +22,8 @@ from pathlib import Path
 
 import numpy as np
 
+from sass.write import write_atomic
+
 from .errors import MotionFileError
 
 __all__ = ["BVH_FROM_SGM", "Bvh", "read_bvh", "write_bvh"]
@@ -369,5 +371,7 @@ def write_bvh(path: str | Path, fig, t, q, fps: float = 30.0) -> Path:
             rot = np.degrees(qf[k, i]) * bvh_axis[i]  # (X, Y, Z) rotation of a single axis
             vals += [rot[2], rot[0], rot[1]]
         out.append(" ".join(f"{v:.6f}" for v in vals))
-    path.write_text("\n".join(out) + "\n", encoding="utf-8")
+    text = "\n".join(out) + "\n"
+    # atomically, into a folder made if need be, as every output of the toolkit
+    write_atomic(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
     return path

@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from sass.write import write_atomic
+
 from .errors import MotionFileError
 
 __all__ = ["TRANSLATIONS", "Storage", "read_storage", "write_storage"]
@@ -186,5 +188,7 @@ def write_storage(
         "\t".join(["time", *labels]),
     ]
     body = ["\t".join(f"{v:.8f}" for v in row) for row in data]
-    path.write_text("\n".join(head + body) + "\n", encoding="utf-8")
+    text = "\n".join(head + body) + "\n"
+    # atomically, into a folder made if need be, as every output of the toolkit
+    write_atomic(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
     return path
