@@ -157,3 +157,12 @@ def test_a_group_that_cannot_be_planned_and_a_sheet_without_the_columns(template
     assert "no column agent, task" in s.loc["e.xlsx!other!1", "reason"]
     assert s.loc["e.xlsx!scenarios!4", "status"] != "bad row"
     assert b.exit_code == 2
+
+
+@pytest.mark.parametrize("name, data", [("s.toml", b"x = 1\n"), ("s.xlsx", b"not a zip")])
+def test_a_file_that_is_no_workbook_is_one_message(tmp_path, name, data):
+    (tmp_path / name).write_bytes(data)
+    r = CliRunner().invoke(main, ["batch", str(tmp_path / name), "--out", str(tmp_path / "o")])
+    assert r.exit_code == 2
+    assert f"{name}: not a scenario workbook" in r.output and "Traceback" not in r.output
+    assert not (tmp_path / "o").exists()

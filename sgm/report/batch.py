@@ -15,6 +15,7 @@ from __future__ import annotations
 import io
 import math
 import os
+import zipfile
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -36,6 +37,7 @@ __all__ = [
     "Batch",
     "Group",
     "Scenario",
+    "ScenarioFileError",
     "batch_pdf",
     "read_scenarios",
     "run_batch",
@@ -56,6 +58,10 @@ TEMPLATE_ROWS = 500
 LOAD_N = Bounds(0.0, 5000.0, "N")
 UNIT = Bounds(0.0, 1.0, "")
 G = 9.80665
+
+
+class ScenarioFileError(SgmError, ValueError):
+    """The scenarios file is not a workbook that can be read."""
 
 
 @dataclass(frozen=True)
@@ -199,7 +205,14 @@ def read_scenarios(path, db: Database | None = None) -> list[Scenario | BadRow]:
     are skipped. A sheet without the columns ``agent`` and ``task`` is one bad row."""
     path = Path(path)
     db = load_database() if db is None else db
-    sheets = pd.read_excel(path, sheet_name=None, dtype=object)
+    try:
+        sheets = pd.read_excel(path, sheet_name=None, dtype=object, engine="openpyxl")
+    except (ValueError, KeyError, zipfile.BadZipFile) as exc:
+        # a TOML, CSV or renamed file: pandas' own message names neither the file nor the fix
+        raise ScenarioFileError(
+            f"{path}: not a scenario workbook ({exc}); expected an .xlsx file such as "
+            "'sgm batch --template FILE' writes"
+        ) from None
     out: list[Scenario | BadRow] = []
     for sheet, frame in sheets.items():
         if sheet == LISTS_SHEET:
