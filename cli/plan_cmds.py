@@ -46,7 +46,8 @@ OPTION_OF = {
     "--comfort",
     type=Number(UNIT, min_open=True),
     default=None,
-    help="Comfort level cl in (0, 1] (τ limit = cl·τmax, eq. 3).",
+    help="Comfort level cl in (0, 1]: every held posture keeps τ ≤ cl·τmax (eq. 3); the "
+    "motion's brief inertial peaks may reach max(cl, 0.8)·τmax unless --static.",
 )
 @click.option(
     "--hands", type=click.Choice(["one", "two"]), default=None, help="One- or two-handed figure."

@@ -163,3 +163,25 @@ def test_header_config(tmp_path):
     f.write_text('nope = "x"\n')
     with pytest.raises(ValueError, match="unknown key 'nope'"):
         read_header(f)
+
+
+def test_held_percent_capable_is_the_static_assessment():
+    """In static mode the timing adds no inertia, so the held postures' percent capable is
+    the path's; with the default timing each agent moves as fast as its own strength allows,
+    so M95's ankle peaks at max(cl, peak_level) and percent capable with the inertial terms
+    falls far below the held one (reported alone, it made the strongest man look the least
+    capable)."""
+    static = sgm.plan(TASK, ["M50", "M95"], sgm.PlannerOptions(), load_N=20.0, mode="static")
+    np.testing.assert_allclose(
+        static.held_percent_capable[static.valid], static.percent_capable[static.valid]
+    )
+    cmp = c.compare_agents(TASK, ["M50", "M95"], load_N=20.0)
+    frame = c.capable_frame(cmp)
+    ankle = frame[frame.joint == "ankle"].set_index("agent")
+    s = cmp.result.summary().set_index("agent")
+    assert s.loc["M95", "max_comfort"] == pytest.approx(0.8, abs=0.01)
+    m95 = ankle.loc["M95"]
+    assert m95.min_percent_capable < 50 < m95.min_held_percent_capable
+    assert s.min_held_percent_capable.tolist() == pytest.approx(
+        frame.groupby("agent").min_held_percent_capable.min()[s.index].tolist()
+    )

@@ -88,13 +88,13 @@ def describe(
         )
     if reason is Reason.EXHAUSTED:
         return (
-            f"comfort limit exceeded at {joint} (ratio {ratio:.2f}); available_torque and "
+            f"comfort limit exceeded at {joint} (ratio {ratio:.3f}); available_torque and "
             f"reducing_moment cannot advance and pull_back is exhausted at step {step}"
         )
     if reason is Reason.BLOCKED:
         return (
             f"no strategy advances within the cone, {'the balance ' * balance}and the comfort "
-            f"limit (highest ratio {ratio:.2f}, at {joint}) and pull_back is exhausted at step "
+            f"limit (highest ratio {ratio:.3f}, at {joint}) and pull_back is exhausted at step "
             f"{step}"
         )
     return f"no progress towards the goal for many steps; limiting joint {joint} at step {step}"

@@ -113,6 +113,12 @@ class PlanResult:
         max r over the body), per member and point; ``comfort`` adds the inertial terms of
         the timing, whose peaks a smooth timing lets rise to max(cl, peak_level). None where
         the result was not planned.
+    held_percent_capable
+        The percent capable of each held posture's static torques [%], per member, point
+        and joint: the task's demand as a static assessment (3DSSPP) gives it, free of how
+        fast the timing moves each agent (``percent_capable`` includes the inertial terms,
+        which a smooth timing lets rise to max(cl, peak_level)·τmax of each agent's own
+        strength). None where the result was not planned.
     pace
         The posture pace each member was planned with (B,): ``progress``, ``fixed`` (the
         legs-first plan of ``PlannerOptions.pace_fallback``, or chosen) or ``none`` (no
@@ -154,6 +160,7 @@ class PlanResult:
     added: np.ndarray | None = None
     held_comfort: np.ndarray | None = None
     pace: np.ndarray | None = None
+    held_percent_capable: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         for name, value in vars(self).items():
@@ -334,12 +341,19 @@ class PlanResult:
             "strategy_switches": switches,
             "first_pull_back_step": int(pb[0]) + 1 if len(pb) else None,
             "min_percent_capable": _number(np.min(self.percent_capable[i, : k + 1])),
+            "min_held_percent_capable": _number(np.min(self._held_capable[i, : k + 1])),
             "limiting_joint": self.joints[int(self.limiting_joint[i])],
             **self._lowback_row(i, k),
             "compute_time_s": float(self.compute_time_s),
         }
         row |= {f"option_{k}": _flat(v) for k, v in dataclasses.asdict(self.options).items()}
         return row
+
+    @property
+    def _held_capable(self) -> np.ndarray:
+        """``held_percent_capable``, or ``percent_capable`` where it is not kept."""
+        held = self.held_percent_capable
+        return self.percent_capable if held is None else held
 
     def _added_names(self, i: int) -> str:
         """Member ``i``'s added joints, comma-separated ("" for none)."""
@@ -516,7 +530,9 @@ def build_result(ctx, arr: dict[str, np.ndarray], state, compute_time_s: float) 
                 )
             )
     tau = timing.tau
-    use = strength_use(fig, tau, JointStrengths(arr["tmax"], arr["mean"], arr["sd"], None, None))
+    strengths = JointStrengths(arr["tmax"], arr["mean"], arr["sd"], None, None)
+    use = strength_use(fig, tau, strengths)
+    held = strength_use(fig, arr["tau"], strengths)  # the monitor's static torques
     masked = np.where(valid[..., None], use.ratio, -np.inf).max(axis=1)
     reasons = [reason_of(state.status[i], state.code[i]) for i in range(b)]
     joint_xyz, point_xyz = _skeleton(fig, arr["q"])
@@ -555,4 +571,5 @@ def build_result(ctx, arr: dict[str, np.ndarray], state, compute_time_s: float) 
         compute_time_s=compute_time_s,
         added=state.added,
         held_comfort=arr["ratio"].max(-1),
+        held_percent_capable=held.percent_capable,
     )

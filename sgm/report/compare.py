@@ -350,15 +350,13 @@ def steps_frame(cmp: Comparison) -> pd.DataFrame:
 
 def capable_frame(cmp: Comparison) -> pd.DataFrame:
     """One row per member × joint: the highest ratio and the lowest percent capable [%]
-    along the path (columns ``member, agent, nominal_load_N, joint, max_ratio,
-    min_percent_capable``)."""
+    along the path, inertia included, and the lowest percent capable of the held postures
+    (columns ``member, agent, nominal_load_N, joint, max_ratio, min_percent_capable,
+    min_held_percent_capable``)."""
     r = cmp.result
     valid = r.valid[..., None]
     max_ratio = np.where(valid, r.ratio, -np.inf).max(axis=1)
-    pc = np.where(valid, r.percent_capable, np.inf)
-    with np.errstate(invalid="ignore"):
-        min_pc = np.nanmin(np.where(np.isnan(pc), np.inf, pc), axis=1)
-    min_pc = np.where(np.isinf(min_pc), np.nan, min_pc)
+    held = r.percent_capable if r.held_percent_capable is None else r.held_percent_capable
     b, n = max_ratio.shape
     return pd.DataFrame(
         {
@@ -367,9 +365,17 @@ def capable_frame(cmp: Comparison) -> pd.DataFrame:
             "nominal_load_N": np.repeat(r.nominal_load_N, n),
             "joint": np.tile(r.joints, b),
             "max_ratio": max_ratio.ravel(),
-            "min_percent_capable": min_pc.ravel(),
+            "min_percent_capable": _lowest(r.percent_capable, valid).ravel(),
+            "min_held_percent_capable": _lowest(held, valid).ravel(),
         }
     )
+
+
+def _lowest(pc: np.ndarray, valid: np.ndarray) -> np.ndarray:
+    """The lowest percent capable over each member's valid points (B, n); NaN where none is
+    defined (a figure without population statistics)."""
+    pc = np.where(valid & ~np.isnan(pc), pc, np.inf).min(axis=1)
+    return np.where(np.isinf(pc), np.nan, pc)
 
 
 def sweep_frame(cmp: Comparison) -> pd.DataFrame:

@@ -255,7 +255,7 @@ def capable_table(cmp: Comparison, value: str = "min_percent_capable") -> pd.Dat
     the path, from :func:`capable_frame`."""
     c = capable_frame(cmp)
     wide = c.pivot(index="member", columns="joint", values=value)[list(cmp.result.joints)]
-    spec = ".1f" if value == "min_percent_capable" else ".2f"
+    spec = ".1f" if "percent_capable" in value else ".2f"
     out = wide.map(lambda x: _fmt(float(x), spec))
     out.insert(0, "agent", [cmp.label(m) for m in wide.index])
     return out.reset_index(drop=True)
@@ -279,7 +279,8 @@ def _pages(cmp: Comparison, header: ReportHeader, planned: bool = True) -> list[
     b = len(r)
     pages = [_Page("Cover: task, agents, traceability", lambda f: _cover(f, cmp, header))]
     summ = summary_table(cmp)
-    pc, mr = capable_table(cmp), capable_table(cmp, "max_ratio")
+    # percent capable of the held postures: the task's demand, not how fast each agent moves
+    pc, mr = capable_table(cmp, "min_held_percent_capable"), capable_table(cmp, "max_ratio")
     if b <= SHORT_TABLES:
         pages.append(
             _Page(
@@ -529,14 +530,32 @@ def _capable_page(fig, cmp, pc, mr, rows: range, top: float = 0.92) -> None:
     n = len(rows)
     h = min(0.4, 0.018 * (n + 1.5))
     widths = [0.16] + [0.84 / (len(pc.columns) - 1)] * (len(pc.columns) - 1)
+    held = cmp.result.held_percent_capable is not None
     fig.text(
         0.06,
         top,
-        "Lowest percent capable along the path [%]: the share of the agent's population "
-        "(sex, age) strong enough at every step",
+        (
+            "Lowest percent capable of the held postures [%]"
+            if held
+            else "Lowest percent capable along the path [%]: the share of the agent's "
+            "population (sex, age) strong enough at every step"
+        ),
         fontsize=8.5,
         va="top",
     )
+    if held:
+        fig.text(
+            0.06,
+            top - 0.018,
+            "The share of the agent's population (sex, age) strong enough to hold every "
+            "posture of the path: its static torques, as a static assessment (3DSSPP)\n"
+            "judges them. The inertial peaks grow with the speed each agent's own strength "
+            "allows; they are in the ratios below.",
+            fontsize=7,
+            va="top",
+            color="0.35",
+        )
+        top -= 0.035
     ax = fig.add_axes((0.06, top - 0.02 - h, 0.88, h))
     _table(ax, pc.iloc[list(rows)], widths, wrap={"agent": 20}, fontsize=7.5)
     y = top - 0.02 - h - 0.04
@@ -545,6 +564,7 @@ def _capable_page(fig, cmp, pc, mr, rows: range, top: float = 0.92) -> None:
         0.06,
         y,
         "Highest ratio |τ|/τmax along the path"
+        + (", inertia included" if held else "")
         + (f" (comfort level cl {cl:g})" if np.isfinite(cl) else ""),
         fontsize=8.5,
         va="top",
