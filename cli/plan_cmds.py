@@ -204,7 +204,8 @@ def _summary_text(row: dict, out_dir: Path) -> str:
         f"{row['status']}: {row['reason']}\n"
         f"{row['steps']} steps, {row['duration_s']:.2f} s of motion, hand path "
         f"{row['path_length_m']:.2f} m (straight line {row['straight_line_m']:.2f} m)\n"
-        f"strategies: {counts}; {row['strategy_switches']} switches\n"
+        f"strategies: {counts or 'none (no step taken)'}; "
+        f"{_count(row['strategy_switches'], 'switch', 'switches')}\n"
         f"max comfort {row['max_comfort']:.2f} (held {row['max_held_comfort']:.2f}), "
         f"limiting {row['limiting_joint']}, {capable}; "
         f"planned in {row['compute_time_s']:.2f} s\n"
@@ -232,3 +233,8 @@ def _with_options(task, load_N, pe, comfort, hands, static):
 
 
 COMMANDS = (plan_cmd,)
+
+
+def _count(n: int, one: str, many: str) -> str:
+    """``"1 switch"``, ``"3 switches"``."""
+    return f"{n} {one if n == 1 else many}"

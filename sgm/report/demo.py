@@ -360,7 +360,7 @@ def _claim_a4(g):
 def _claim_a4_rough(g):
     s = g["bottom20"][2]
     n = int(s["strategy_switches"])
-    return n > 10 and s["reducing_moment_steps"] > 0, f"{n} switches"
+    return n > 10 and s["reducing_moment_steps"] > 0, f"{n} switch{'es' * (n != 1)}"
 
 
 def _claim_a6(g):
@@ -569,7 +569,9 @@ def _figure2_page(fig) -> None:
     )
     for c in ("strength [ft·lb]", "strength [N·m]"):
         table[c] = [f"{x:.2f}" for x in table[c]]
+    # the narrow last column: "percentile" would break inside the word
     table["percentile"] = [f"{x:g}" for x in table["percentile"]]
+    table = table.rename(columns={"percentile": "%ile"})
     n = len(table.columns)
     widths = [0.1, 0.15] + [0.75 / (n - 2)] * (n - 2)
     h = 0.022 * (len(table) + 2)
@@ -783,7 +785,8 @@ def summary_text(demo: Demo) -> list[str]:
             continue
         out.append(
             f"{row.model} · {row.run}: {row.status} in {row.steps:.0f} steps, "
-            f"{row.pull_back_steps:.0f} Pull Back, {row.strategy_switches:.0f} switches, "
+            f"{row.pull_back_steps:.0f} Pull Back, {row.strategy_switches:.0f} "
+            f"switch{'es' * (row.strategy_switches != 1)}, "
             f"path ratio {row.path_ratio:.2f}"
         )
     return out

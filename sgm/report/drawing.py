@@ -205,7 +205,8 @@ def draw_keyframes(
             ax.plot(*goal, "*", ms=9, color="gold", mec="k", mew=0.5)
         ax.plot(*shifted.hand[: k + 1][:, [0, 2]].T, color="0.6", lw=0.8)
         _skeleton(ax, shifted, k, colour, 0.95, 1.6)
-        label = "start" if k == 0 else LABELS.get(name, name)
+        # a strategy's name on two lines: side by side, "Reducing Moment"s would run together
+        label = "start" if k == 0 else LABELS.get(name, name).replace(" ", "\n", 1)
         text = (
             f"step {k}\nt = {r.t[m, k]:.2f} s\n{label}"
             if planned
@@ -219,8 +220,9 @@ def draw_keyframes(
             va="top",
             fontsize=6.5,
         )
-    ax.set_xlim(float(pts[:, 0].min()) - 0.2, float(pts[:, 0].min()) + width * len(ks))
-    ax.set_ylim(-0.3, top)
+    # room on the left for the first label, centred on the ankle
+    ax.set_xlim(float(pts[:, 0].min()) - 0.3, float(pts[:, 0].min()) + width * len(ks))
+    ax.set_ylim(-0.42 if planned else -0.3, top)
     ax.set_aspect("equal")
     ax.axhline(0.0, color="0.4", lw=0.8)
     ax.set_xticks([])

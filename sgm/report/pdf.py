@@ -715,7 +715,8 @@ def _draw_lowback(ax, cmp: Comparison, limits) -> None:
     ax.set_ylabel("L5/S1 disc compression [N]", fontsize=8)
     ax.tick_params(labelsize=7)
     ax.grid(True, color="0.92", lw=0.6)
-    ax.legend(fontsize=7, loc="upper right", ncol=2 if len(r) > 4 else 1)
+    # below the axes: inside, the legend would cover the limit lines it names
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=3, frameon=False)
 
 
 def _lowback_page(fig, cmp) -> None:
