@@ -218,23 +218,35 @@ def export_bvh_cmd(result_dir, output, fps, spec, force, data_dir):
 @export.command(name="mot")
 @_result_dir
 @click.option("-o", "--output", type=click.Path(path_type=Path), required=True)
+@click.option(
+    "--rate",
+    "rate_hz",
+    type=click.FloatRange(10.0, 2000.0),
+    default=100.0,
+    show_default=True,
+    help="Sample rate [Hz]: the plan resampled at even times, smooth in its rates.",
+)
 @_agent_override
 @_force
 @data_option
-def export_mot_cmd(result_dir, output, spec, force, data_dir):
+def export_mot_cmd(result_dir, output, rate_hz, spec, force, data_dir):
     """Write the plan in RESULT_DIR as an OpenSim coordinates file (.mot, degrees), named as
-    OpenSim's gait models name the coordinates. An existing output needs --force.
+    OpenSim's gait models name the coordinates, at even times RATE apart (a plan's own
+    steps are uneven). An existing output needs --force.
 
     \b
     Example:
       sgm plan lift-middle-shelf --agent M50 --out out && sgm export mot out -o lift.mot
     """
-    from sgm.io.results import export_mot, mot_columns
+    from sgm.io.results import export_mot, mot_columns, resampled
 
     refuse_existing(output, force, "-o")
     rec = _record(result_dir, spec, data_dir)
-    export_mot(rec, output)
-    click.echo(f"wrote {output} ({len(rec.t)} rows: time, {', '.join(mot_columns(rec))})")
+    export_mot(rec, output, rate_hz)
+    rows = len(resampled(rec, rate_hz).t)
+    click.echo(
+        f"wrote {output} ({rows} rows at {rate_hz:g} Hz: time, {', '.join(mot_columns(rec))})"
+    )
 
 
 @click.command(name="animate")

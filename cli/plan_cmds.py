@@ -174,7 +174,7 @@ def plan_cmd(
     if as_json:
         click.echo(to_json(row))
     else:
-        click.echo(_summary_text(row, out_dir))
+        click.echo(_summary_text(row, out_dir) + ("" if bvh_path is None else f", {bvh_path}"))
     if row["status"] != "reached":
         raise SystemExit(EXIT_NOT_REACHED)
 

@@ -64,6 +64,24 @@ def test_export_and_assess_round_trip(result_dir, tmp_path):
         assert abs(row["max_comfort"] - plan["max_comfort"]) < 0.02
 
 
+@pytest.mark.parametrize("cutoff", ["0", "6"])
+def test_a_dynamic_plan_exported_and_assessed_gives_its_torques_back(tmp_path, cutoff):
+    """The default (smoothly timed) plan's reported postures are the curve its rates and
+    torques belong to, and the export samples that curve evenly: differentiated again as a
+    measured motion is, it needs the plan's peak ratio (0.80) within 0.05 (it was 1.31
+    through the plan's uneven steps joined by straight lines, a reviewer's round trip)."""
+    run = CliRunner()
+    out, mot = tmp_path / "p", tmp_path / "m.mot"
+    r = run.invoke(main, ["plan", "lift-middle-shelf", "--agent", "M50", "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    assert run.invoke(main, ["export", "mot", str(out), "-o", str(mot)]).exit_code == 0
+    plan = json.loads((out / "summary.json").read_text())
+    args = ["assess", str(mot), "--agent", "M50", "--load", "20N", "--dynamic"]
+    r = run.invoke(main, [*args, "--cutoff", cutoff, "--out", str(tmp_path / "a"), "--json"])
+    assert r.exit_code == 0, r.output
+    assert abs(json.loads(r.output)["max_comfort"] - plan["max_comfort"]) < 0.05
+
+
 def test_assess_reports_a_bad_file(tmp_path):
     bad = tmp_path / "bad.mot"
     bad.write_text("Coordinates\nendheader\ntime\tknee_angle_r\n0\t1\n0.1\tnan\n")
@@ -216,3 +234,22 @@ def test_existing_outputs_need_force(result_dir, tmp_path):
         r = run.invoke(main, [*args, "--force"])
         assert r.exit_code == 0, r.output
         assert target.read_bytes() != b"old"
+
+
+def test_a_gif_plays_in_real_time(result_dir, tmp_path):
+    """A GIF holds its frame delay in hundredths of a second: at --fps 15 the frames are 70 ms
+    apart (14.3 fps), not 60 ms (16.7 fps, 11 % fast), and together they last the motion."""
+    from PIL import Image
+
+    gif = tmp_path / "m.gif"
+    r = CliRunner().invoke(main, ["animate", str(result_dir), "-o", str(gif), "--fps", "15"])
+    assert r.exit_code == 0, r.output
+    duration = json.loads((result_dir / "summary.json").read_text())["duration_s"]
+    with Image.open(gif) as im:
+        delays = []
+        for k in range(im.n_frames):
+            im.seek(k)
+            delays.append(im.info["duration"])
+    # Pillow merges repeated frames (the figure at rest at the end) into one longer delay
+    assert all(d % 70 == 0 for d in delays) and 70 in delays
+    assert abs(0.001 * sum(delays) - 0.07 - duration) <= 0.07

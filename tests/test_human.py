@@ -156,7 +156,11 @@ def test_smooth_timing_runs_rest_to_rest_within_strength(db, timing):
     k = int(r.steps[0])
     speed = np.linalg.norm(np.diff(r.hand[0, : k + 1], axis=0), axis=-1) / np.diff(r.t[0, : k + 1])
     peak = int(np.argmax(speed))
-    assert speed[0] < 0.3 * speed[peak] and speed[-1] < 0.3 * speed[peak]
+    # from rest: the first and last steps' mean speeds are well below the peak, which lies
+    # inside the motion (the rates at both ends are 0, below)
+    assert speed[0] < 0.5 * speed[peak] and speed[-1] < 0.3 * speed[peak]
+    middle = 0.5 * (r.t[0, 1 : k + 1] + r.t[0, :k])
+    assert 0.1 * r.t[0, k] < middle[peak] < 0.9 * r.t[0, k]
     if timing == "min_jerk":
         assert 0.2 * k < peak < 0.8 * k
     np.testing.assert_allclose(r.qdot[0, [0, k]], 0.0, atol=1e-9)

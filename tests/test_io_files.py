@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from sgm.io import MotionFileError, read_bvh, read_motion, read_storage, write_storage
-from sgm.io.results import PlanRecord, export_bvh, export_mot, mot_columns
+from sgm.io.results import PlanRecord, export_bvh, export_mot, mot_columns, resampled
 from sgm.motion import assess
 from sgm.planner import plan
 
@@ -18,7 +18,8 @@ def record():
 
 def test_bvh_parses_back_with_bvhio(record, tmp_path):
     """frame count = duration x fps (+1), one BVH joint per figure joint, and each joint's
-    X rotation is the planned angle (sign of its axis) at the frame's time."""
+    X rotation is the planned motion's angle (sign of its axis) at the frame's time (the
+    smooth curve through the planned postures: :func:`resampled`)."""
     bvhio = pytest.importorskip("bvhio")
     path = export_bvh(record, tmp_path / "m.bvh", fps=30)
     container = bvhio.readAsBvh(str(path))
@@ -26,10 +27,11 @@ def test_bvh_parses_back_with_bvhio(record, tmp_path):
     assert [j.Name for j in joints] == list(record.figure.joint_names)
     duration = record.t[-1] - record.t[0]
     assert abs(container.FrameCount - duration * 30) <= 1
-    tf = record.t[0] + np.arange(container.FrameCount) / 30
+    even = resampled(record, 30.0)
+    np.testing.assert_allclose(even.t, record.t[0] + np.arange(container.FrameCount) / 30)
     axis_sign = np.sign(np.asarray(record.figure.body.axis)[:, 1])
     for i, j in enumerate(joints):
-        planned = np.degrees(np.interp(tf, record.t, record.q[:, i])) * axis_sign[i]
+        planned = np.degrees(even.q[:, i]) * axis_sign[i]
         np.testing.assert_allclose(_x_rotation(j), planned, atol=1e-3)
 
 
@@ -43,13 +45,14 @@ def _x_rotation(joint) -> np.ndarray:
 
 
 def test_plan_to_bvh_and_back_gives_its_angles_and_torques(record, tmp_path):
-    """A plan exported to BVH and read back (unfiltered) gives the plan's angles at the
-    frames' times (to the resampling error) and the same static torques."""
+    """A plan exported to BVH and read back (unfiltered) gives the planned motion's angles
+    at the frames' times (:func:`resampled`) and the same static torques."""
     path = export_bvh(record, tmp_path / "m.bvh", fps=30)
     measured = read_motion(path, record.figure, cutoff_hz=None)
     assert not measured.missing.any() and not measured.feet_off_floor.any()
     t = measured.motion.t[0]
-    q_plan = np.column_stack([np.interp(t, record.t, record.q[:, i]) for i in range(7)])
+    q_plan = resampled(record, 30.0).q
+    np.testing.assert_allclose(resampled(record, 30.0).t, t, atol=1e-6)  # 8 printed digits
     np.testing.assert_allclose(measured.motion.q[0], q_plan, atol=1e-6)
     from sgm.motion import Motion
 
@@ -95,16 +98,35 @@ Frame Time: 0.1
 
 
 def test_mot_parses_and_reads_back(record, tmp_path):
-    """Columns are the gait models' coordinates, times the plan's; through the opensim-gait
-    mapping the angles come back (the wrist included, as wrist_flex)."""
+    """Columns are the gait models' coordinates, at even times 1/100 s apart from the plan's
+    start; through the opensim-gait mapping the angles come back (the wrist included, as
+    wrist_flex), and they are the plan's at its first point."""
     path = export_mot(record, tmp_path / "m.mot")
     st = read_storage(path)
+    even = resampled(record, 100.0)
     assert st.in_degrees and st.columns == tuple(mot_columns(record))
-    np.testing.assert_allclose(st.t, record.t, atol=1e-8)
-    np.testing.assert_allclose(st["knee_angle_r"], record.q[:, 1], atol=1e-8)
+    np.testing.assert_allclose(np.diff(st.t), 0.01, atol=1e-8)
+    assert st.t[0] == record.t[0] and record.t[-1] - 0.01 < st.t[-1] <= record.t[-1]
+    np.testing.assert_allclose(st["knee_angle_r"], even.q[:, 1], atol=1e-8)
     measured = read_motion(path, record.figure, cutoff_hz=None)
     assert not measured.missing.any()
-    np.testing.assert_allclose(measured.motion.q[0], record.q, atol=1e-8)
+    np.testing.assert_allclose(measured.motion.q[0], even.q, atol=1e-8)
+    np.testing.assert_allclose(even.q[0], record.q[0], atol=1e-12)
+
+
+def test_resampled_passes_through_the_plan_with_its_rates(record):
+    """The curve meets the planned postures at their times with the plan's rates (a cubic
+    Hermite curve): sampled at 10 kHz, the sample nearest a planned point is that point
+    moved by its rate over the offset (to second order, 1e-6 rad), and the slope across
+    it is the planned rate."""
+    t, rate = record.t, 1e4
+    hi = resampled(record, rate)
+    for k in (len(t) // 3, len(t) // 2, 2 * len(t) // 3):
+        at = round((t[k] - t[0]) * rate)
+        near = record.q[k] + record.qdot[k] * (hi.t[at] - t[k])
+        np.testing.assert_allclose(hi.q[at], near, atol=1e-6)
+        slope = (hi.q[at + 1] - hi.q[at - 1]) * rate / 2
+        np.testing.assert_allclose(slope, record.qdot[k], atol=1e-3 * np.abs(record.qdot).max())
 
 
 def test_storage_degrees_and_radians(tmp_path):

@@ -5,6 +5,7 @@ figure)."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import pickle
 from dataclasses import dataclass
@@ -20,11 +21,13 @@ from .opensim import write_storage
 
 __all__ = [
     "MOT_COORDINATES",
+    "MOT_RATE_HZ",
     "PlanRecord",
     "export_bvh",
     "export_mot",
     "load_record",
     "mot_columns",
+    "resampled",
 ]
 
 #: Figure joint -> (OpenSim gait-model coordinates it sets, sign). The pelvis's tilt and
@@ -65,6 +68,9 @@ class PlanRecord:
         The goal [m] (3,), or None when the folder does not say.
     summary
         The flat summary (``summary.json``).
+    qdot
+        Joint rates [rad/s] (S, n) where the plan itself is at hand (``result.pkl``), else
+        None (``trajectory.csv`` holds angles only).
     """
 
     figure: object
@@ -75,6 +81,7 @@ class PlanRecord:
     load_N: np.ndarray
     goal: np.ndarray | None
     summary: dict
+    qdot: np.ndarray | None = None
 
     @classmethod
     def from_result(cls, r, member: int = 0) -> PlanRecord:
@@ -92,6 +99,7 @@ class PlanRecord:
             r.load_N[member, :k],
             r.goal[member],
             r._summary_row(member),
+            r.qdot[member, :k],
         )
 
     def joint_xyz(self) -> np.ndarray:
@@ -164,9 +172,43 @@ def load_record(result_dir: str | Path, spec: str | None = None, db=None) -> Pla
     )
 
 
+def resampled(record: PlanRecord, rate_hz: float) -> PlanRecord:
+    """The record's motion at even times ``rate_hz`` apart [Hz], from its start to its end
+    (the last sample at or before it): a cubic Hermite curve through the planned postures
+    with the plan's own rates where the record has them, else a cubic spline. Either is
+    smooth to the second derivative the torques need, so that a motion differentiated
+    again, as a measured one is (``sgm assess``), gives about the plan's torques back; a
+    plan's own times are uneven (a step's duration follows its speed), and joining them by
+    straight lines put corners into the motion. The per-point fields (strategy, hand, load)
+    are taken from the point at or before each time."""
+    from scipy.interpolate import CubicHermiteSpline, CubicSpline
+
+    t = np.asarray(record.t, dtype=float)
+    keep = np.concatenate([[True], np.diff(t) > 1e-9])  # a step of no time adds no sample
+    duration = float(t[-1] - t[0])
+    times = t[0] + np.arange(int(np.floor(duration * rate_hz + 1e-9)) + 1) / rate_hz
+    if keep.sum() < 2:
+        q = np.repeat(record.q[:1], len(times), axis=0)
+    elif record.qdot is not None:
+        q = CubicHermiteSpline(t[keep], record.q[keep], record.qdot[keep])(times)
+    else:
+        q = CubicSpline(t[keep], record.q[keep])(times)
+    at = np.clip(np.searchsorted(t, times + 1e-12, side="right") - 1, 0, len(t) - 1)
+    return dataclasses.replace(
+        record,
+        t=times,
+        q=q,
+        strategy=record.strategy[at],
+        hand=record.hand[at],
+        load_N=record.load_N[at],
+        qdot=None,
+    )
+
+
 def export_bvh(record: PlanRecord, path: str | Path, fps: float = 30.0) -> Path:
-    """The record as BVH (:func:`sgm.io.bvh.write_bvh`), resampled to ``fps``."""
-    return write_bvh(path, record.figure, record.t, record.q, fps)
+    """The record as BVH (:func:`sgm.io.bvh.write_bvh`), :func:`resampled` to ``fps``."""
+    even = resampled(record, fps)
+    return write_bvh(path, even.figure, even.t, even.q, fps)
 
 
 def mot_columns(record: PlanRecord) -> dict[str, np.ndarray]:
@@ -186,7 +228,14 @@ def mot_columns(record: PlanRecord) -> dict[str, np.ndarray]:
     return cols
 
 
-def export_mot(record: PlanRecord, path: str | Path) -> Path:
-    """The record as an OpenSim coordinates file: time and the gait models' coordinates in
-    degrees (``inDegrees=yes``), translations in metres."""
-    return write_storage(path, record.t, mot_columns(record), name="Coordinates")
+#: The sample rate of an exported OpenSim motion [Hz] (OpenSim's inverse kinematics writes
+#: the rate of the markers; 100 Hz is common for motion capture of lifting).
+MOT_RATE_HZ = 100.0
+
+
+def export_mot(record: PlanRecord, path: str | Path, rate_hz: float = MOT_RATE_HZ) -> Path:
+    """The record as an OpenSim coordinates file, :func:`resampled` to ``rate_hz`` [Hz]:
+    time and the gait models' coordinates in degrees (``inDegrees=yes``), translations in
+    metres."""
+    even = resampled(record, rate_hz)
+    return write_storage(path, even.t, mot_columns(even), name="Coordinates")

@@ -204,16 +204,20 @@ def path_terms(
     static_tau,
     smooth_share=None,
     lengths=None,
+    at=None,
 ) -> PathTerms:
     """The coefficients of eq. 9-15 along a recorded path (B, K+1, ...): inverse dynamics at
     each point with q' and q'' by smoothed differences of the path (tangents averaged over
     SMOOTH_SEGMENTS steps, or, with ``smooth_share``, the path smoothed over that share of
     its length: :func:`_arc_tangents`). ``lengths`` (B, K) measures the path in other units
-    than joint space (the default)."""
+    than joint space (the default). ``at`` (B, K+1, n): the postures the torques are taken
+    at, when they are not ``q``'s (the smoothed path that the tangents belong to, with
+    ``static_tau`` its static torques)."""
     dsig = np.where(valid[..., 1:], _segments(q) if lengths is None else lengths, 0.0)  # (B, K)
     if smooth_share is not None:
         qp, qpp = _arc_tangents(q, dsig, smooth_share)
-        return _terms(fig, q, qp, qpp, dsig, load_N, seat_N, tau_max_both, cl, static_tau)
+        pose = q if at is None else at
+        return _terms(fig, pose, qp, qpp, dsig, load_N, seat_N, tau_max_both, cl, static_tau)
     moving = dsig > 1e-9
     safe = np.where(moving, dsig, 1.0)[..., None]
     slope = np.where(moving[..., None], np.diff(q, axis=-2) / safe, 0.0)  # q' per segment
@@ -423,6 +427,7 @@ def profile_timing(
     peak_hand_m_s,
     peak_level,
     profile: str = "smooth",
+    planned=None,
 ) -> Timing:
     """Smooth timing: the path followed with a profile σ(t) = σ(t/T) of one shape, the
     time-optimal one smoothed in time (``smooth``: :func:`_smooth_optimal_profile`) or a
@@ -435,17 +440,23 @@ def profile_timing(
 
     Along the profile τ = a σ̈ + b σ̇² + c = (a σ'' + b σ'²)/T² + c, so the torque limit
     gives T in closed form at every point; the duration is the largest of these bounds.
-    Arrays are (B, K+1, ...) as for :func:`dynamic_timing`.
+    Arrays are (B, K+1, ...) as for :func:`dynamic_timing`. ``planned`` (B, K+1, n): the
+    planned path whose smoothing over MIN_JERK_SMOOTHING ``q`` is (``result.realised``);
+    the tangents are then the derivatives of the curve ``q`` lies on, and the torques are
+    taken at ``q`` (None: ``q``'s own smoothing, at ``q``).
     """
+    shape = q if planned is None else planned
     # for the bell, the path's length is the hand's, so that the hand's speed is the bell; a
     # joint turning while the hand stands counts HAND_PER_RAD_M per radian, so the length
     # always grows. The smoothed optimum runs in joint-space length, where the path is regular
     lengths = None
     if profile == "min_jerk":
-        lengths = np.linalg.norm(np.diff(hand, axis=-2), axis=-1) + HAND_PER_RAD_M * _segments(q)
+        lengths = np.linalg.norm(np.diff(hand, axis=-2), axis=-1)
+        lengths = lengths + HAND_PER_RAD_M * _segments(shape)
     terms = path_terms(
-        fig, q, load_N, seat_N, tau_max_both, cl, valid, static_tau, MIN_JERK_SMOOTHING, lengths
-    )
+        fig, shape, load_N, seat_N, tau_max_both, cl, valid, static_tau, MIN_JERK_SMOOTHING,
+        lengths, at=None if planned is None else q,
+    )  # fmt: skip
     level = np.maximum(per_point(cl), peak_level)[..., None]
     strength = np.moveaxis(tau_max_both, -3, 0)
     ds = np.linalg.norm(np.diff(hand, axis=-2), axis=-1)  # hand path per step (B, K)

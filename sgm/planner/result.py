@@ -20,7 +20,7 @@ from .monitor import JERK, STRATEGIES
 from .options import PlannerOptions
 from .outcome import Reason, Status, describe, reason_of
 from .path import smooth_path
-from .rate import PROFILES, dynamic_timing, profile_timing, static_timing
+from .rate import MIN_JERK_SMOOTHING, PROFILES, dynamic_timing, profile_timing, static_timing
 from .strategies import reserve_m
 
 __all__ = ["PlanResult", "build_result"]
@@ -448,6 +448,32 @@ def _skeleton(fig: Figure, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return joint_xyz, point_xyz
 
 
+def _monitored(ctx, arr: dict[str, np.ndarray], q: np.ndarray):
+    """The condition monitor at postures ``q`` (B, S+1, n) under the recorded loads: its
+    conditions (S+1, B, ...) and the recorded fields of those postures (B, S+1, ...)."""
+    c = ctx.monitor(np.moveaxis(q, 1, 0), np.moveaxis(arr["load"], 1, 0), with_jacobian=False)
+    fields = {
+        "q": np.moveaxis(q, 1, 0),
+        "hand": c.hand,
+        "seat": c.seat_N,
+        "tau": c.tau,
+        "tmax": c.strength.tau_max,
+        "mean": c.strength.mean,
+        "sd": c.strength.sd,
+        "ratio": c.ratio,
+        "margin": c.margin_m,
+    }
+    return c, {k: np.moveaxis(v, 0, 1) for k, v in fields.items()}
+
+
+def _take(arr, fields, members) -> dict[str, np.ndarray]:
+    """``arr`` with ``fields`` in the rows of ``members`` (B,)."""
+    out = dict(arr)
+    for k, v in fields.items():
+        out[k] = np.where(members.reshape((-1,) + (1,) * (v.ndim - 1)), v, arr[k])
+    return out
+
+
 def smoothed(ctx, arr: dict[str, np.ndarray], valid, share: float) -> dict[str, np.ndarray]:
     """The recorded path with its joint angles smoothed over ``share`` of its length (the
     steps as keyframes of a smooth motion: :func:`~sgm.planner.path.smooth_path`), and the
@@ -465,32 +491,28 @@ def smoothed(ctx, arr: dict[str, np.ndarray], valid, share: float) -> dict[str, 
     planned_comfort = np.where(valid, arr["ratio"].max(-1), -np.inf).max(-1)
     planned_margin = np.where(valid, arr["margin"], np.inf).min(-1)
     for part in (share, share / 2, share / 4):
-        q = smooth_path(arr["q"], valid, part)
-        steps = np.moveaxis(q, 1, 0)  # (S+1, B, n) against the body batch (B,)
-        c = ctx.monitor(steps, np.moveaxis(arr["load"], 1, 0), with_jacobian=False)
+        c, fields = _monitored(ctx, arr, smooth_path(arr["q"], valid, part))
         comfort = np.where(valid, c.comfort.T, -np.inf).max(-1)
         margin = np.where(valid, c.margin_m.T, np.inf).min(-1)
         limit = np.maximum(ctx.cl, planned_comfort) + 1e-6
         steady = margin >= np.minimum(planned_margin, reserve_m(ctx)) - 1e-6
         fine = todo & (comfort <= limit) & steady
-        fields = {
-            "q": steps,
-            "hand": c.hand,
-            "seat": c.seat_N,
-            "tau": c.tau,
-            "tmax": c.strength.tau_max,
-            "mean": c.strength.mean,
-            "sd": c.strength.sd,
-            "ratio": c.ratio,
-            "margin": c.margin_m,
-        }
-        for k, v in fields.items():
-            mine = np.moveaxis(v, 0, 1)
-            out[k] = np.where(fine.reshape((-1,) + (1,) * (mine.ndim - 1)), mine, out[k])
+        out = _take(out, fields, fine)
         todo &= ~fine
         if not todo.any():
             break
     return out
+
+
+def realised(ctx, arr: dict[str, np.ndarray], valid, members) -> dict[str, np.ndarray]:
+    """The recorded path of ``members`` (B,) replaced by the motion a smooth timing follows:
+    the path smoothed over MIN_JERK_SMOOTHING of its length, the curve whose derivatives
+    :func:`~sgm.planner.rate.profile_timing` takes, with the monitor run again there. The
+    postures, hand path and held torques reported are then those of the motion whose rates
+    and torques are (within about half a degree of the planned steps): differentiated
+    again, an exported motion gives its own torques back."""
+    _, fields = _monitored(ctx, arr, smooth_path(arr["q"], valid, MIN_JERK_SMOOTHING))
+    return _take(arr, fields, members)
 
 
 def build_result(ctx, arr: dict[str, np.ndarray], state, compute_time_s: float) -> PlanResult:
@@ -507,6 +529,10 @@ def build_result(ctx, arr: dict[str, np.ndarray], state, compute_time_s: float) 
     strategy = np.where(valid, arr["strategy"], -1)
     if opt.smooth_share > 0 and not ctx.varying:  # a varying load was met at the planned hand
         arr = smoothed(ctx, arr, valid, opt.smooth_share)
+    planned_q = arr["q"]
+    timed = np.isin(ctx.mode, list(PROFILES))
+    if timed.any() and not ctx.varying:
+        arr = realised(ctx, arr, valid, timed)
     timing = static_timing(
         arr["q"], arr["hand"], arr["ratio"].max(-1), valid, arr["tau"], opt.static_speed_m_s
     )
@@ -519,7 +545,7 @@ def build_result(ctx, arr: dict[str, np.ndarray], state, compute_time_s: float) 
             if mode in PROFILES:
                 moving = profile_timing(
                     fig, path[0], arr["hand"], *path[1:], opt.peak_hand_speed_m_s,
-                    opt.peak_level, mode,
+                    opt.peak_level, mode, planned=planned_q,
                 )  # fmt: skip
             else:
                 moving = dynamic_timing(fig, *path)

@@ -371,6 +371,9 @@ def animate_path(
     out = Path(out)
     suffix = out.suffix.lower()
     if suffix == ".gif":
+        # a GIF's frame delay is in hundredths of a second: take the nearest rate it can
+        # hold, so that the motion plays in real time (15 fps would play at 16.7)
+        fps = 100.0 / max(round(100.0 / fps), 1)
         writer = animation.PillowWriter(fps=fps)
     elif suffix == ".mp4":
         if not animation.writers.is_available("ffmpeg"):
