@@ -55,8 +55,13 @@ def _outputs(report, csv, xlsx, force, task_source) -> dict[str, Path]:
     outs = {k: Path(v) for k, v in outs.items() if v is not None}
     if "csv" in outs:
         outs["summary"] = summary_path(outs["csv"])
+    suffixes = {"report": ".pdf", "csv": ".csv", "xlsx": ".xlsx"}
     seen: dict[Path, str] = {}
     for kind, p in outs.items():
+        want = suffixes.get(kind)
+        if want and p.suffix.lower() != want:
+            # a PDF under r.txt would open in no reader: the name says what the file is
+            raise CliError(f"--{kind} {p}: expected a file name ending in {want}")
         if p.is_dir():
             raise CliError(f"--{kind} {p}: is a folder; expected a file name")
         key = p.resolve()
@@ -201,6 +206,8 @@ def compare_cmd(
     )
     db = database(data_dir)
     agents, sampled = _agents(spec, population, seed, sex, age, db)
+    if loads_text is not None and load_text is not None:
+        raise click.UsageError("give --load (one load) or --loads (a sweep), not both")
     loads_N = _loads(loads_text)
     # every input is checked before the outputs are: an existing output is not the first
     # thing to hear of when an option is wrong too

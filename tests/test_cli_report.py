@@ -278,3 +278,18 @@ def test_compare_takes_full_agent_specs(tmp_path):
     assert summary.age.tolist() == ["18-25", "55-65"]
     r = CliRunner().invoke(main, ["compare", TASK, "--agents", "", "--csv", str(out)])
     assert r.exit_code == 2 and "--agents" in r.output and "Traceback" not in r.output
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        (["--report", "r.txt"], "--report r.txt: expected a file name ending in .pdf"),
+        (["--csv", "r.dat"], "--csv r.dat: expected a file name ending in .csv"),
+        (["--csv", "r.csv", "--load", "10N", "--loads", "10N,20N"], "not both"),
+    ],
+)
+def test_compare_refuses_a_misnamed_output_or_two_loads(tmp_path, monkeypatch, extra, message):
+    monkeypatch.chdir(tmp_path)
+    r = CliRunner().invoke(main, ["compare", TASK, "--agents", "M50", *extra])
+    assert r.exit_code == 2 and message in r.output and "Traceback" not in r.output
+    assert list(tmp_path.iterdir()) == []

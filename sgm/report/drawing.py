@@ -399,7 +399,7 @@ def draw_distributions(axes, cmp: Comparison) -> None:
     a2.set_xlabel("highest ratio of a held posture")
     a2.set_ylabel("agents")
     a2.legend(fontsize=7)
-    a2.set_title("max comfort", fontsize=9)
+    a2.set_title("held comfort", fontsize=9)
     lim = s.limiting_joint.value_counts()
     a3.bar(lim.index.tolist(), lim.to_numpy(), color="#762a83")
     a3.set_title("limiting joint", fontsize=9)

@@ -513,8 +513,13 @@ def _summary_page(
         note_y,
         f"duration: of the {'planned' if planned else 'measured'} motion; path: length of "
         "the hand path; held comfort: the highest ratio |τ|/τmax of a held posture (static\n"
-        "torques); max comfort: the same with the motion's inertial terms (the timing lets "
-        "their peaks rise to 0.8·τmax);\nlimiting joint: the joint of that "
+        "torques); max comfort: the same with the motion's inertial terms"
+        + (
+            f" (the timing lets their peaks rise to {cmp.result.options.peak_level:g}·τmax)"
+            if planned
+            else " (from its rates, filtered)"
+        )
+        + ";\nlimiting joint: the joint of that "
         "ratio; Pull Back steps: steps taken away from the goal to relieve a joint;\nL5/S1 "
         "peak: the highest disc compression at L5/S1 along the path (Chaffin's "
         "single-equivalent-muscle model; NIOSH action limit 3400 N).",
@@ -752,7 +757,9 @@ def _timeline_page(fig, cmp, rows: range) -> None:
     h = min(0.8, 0.04 + 0.03 * n)
     ax = fig.add_axes((0.16, 0.9 - h, 0.78, h))
     draw_timeline(ax, cmp, list(rows))
-    if n <= 12:
+    # the comfort of every member or of none: on the last page of a long timeline a few
+    # members' curves would read as the whole comparison's
+    if n <= 12 and n == len(cmp.result):
         hc = min(0.38, 0.9 - h - 0.25)
         ax = fig.add_axes((0.16, 0.9 - h - 0.13 - hc, 0.78, hc))
         draw_comfort(ax, cmp, list(rows))
