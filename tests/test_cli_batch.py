@@ -82,6 +82,10 @@ def test_a_bad_row_is_reported_and_the_rest_go_on(ran):
     good = s[s.status != "bad row"]
     assert set(good.status) <= {"reached", "aborted", "step_limit"}
     assert good.steps.gt(0).all()
+    # counts stay whole in the CSV although the bad rows leave them empty
+    raw = pd.read_csv(out / "summary.csv", dtype=str)
+    assert not raw.steps.dropna().str.contains(".", regex=False).any()
+    assert s.steps.isna().sum() == len(bad)
 
 
 def test_rows_sharing_task_and_options_are_one_group(ran):

@@ -330,7 +330,15 @@ def summary_frame(batch: Batch) -> pd.DataFrame:
         }
     frame = pd.DataFrame([rows[w] for w in batch.order if w in rows])
     rest = [c for c in frame.columns if c not in SUMMARY_COLUMNS]
-    return frame.reindex(columns=[*SUMMARY_COLUMNS, *rest])
+    frame = frame.reindex(columns=[*SUMMARY_COLUMNS, *rest])
+    # counts stay whole numbers where a bad row leaves them empty (NaN would make them floats)
+    counts = [
+        c
+        for c in frame.columns
+        if c in ("group", "member", "hands", "steps", "strategy_switches", "first_pull_back_step")
+        or c.endswith("_steps")
+    ]
+    return frame.astype({c: "Int64" for c in counts})
 
 
 def steps_frame(batch: Batch) -> pd.DataFrame:
