@@ -38,6 +38,7 @@ def curve_figure(agent: Agent, dof: str, q: np.ndarray, n_lines: int = 3):
     fig = Figure(figsize=(7.5, 4.6), dpi=130)
     ax = fig.subplots()
     colours = {+1: "tab:blue", -1: "tab:red"}
+    beyond = np.zeros(theta.size, dtype=bool)
     for g in (x for x in db.groups if x.dof == dof):
         factors = db.neighbours.get(g.name, ())
         res = db.resolved[(g.name, str(agent.sex), str(agent.age_group))]
@@ -75,6 +76,9 @@ def curve_figure(agent: Agent, dof: str, q: np.ndarray, n_lines: int = 3):
             ax.fill_between(
                 np.degrees(theta), 0, tau, where=st.extrapolated, color=colours[g.sign], alpha=0.07
             )
+            beyond |= np.asarray(st.extrapolated, dtype=bool)
+    if beyond.any():  # one legend entry for the bands, in grey: each takes its line's colour
+        ax.fill_between([], [], [], color="0.5", alpha=0.2, lw=0, label="beyond measured angles")
     d = agent.describe()
     ax.set_xlabel(f"{dof} angle [deg]  (+ = {db.positive_motion[dof]})")
     ax.set_ylabel("maximum isometric torque τmax [N·m]")
