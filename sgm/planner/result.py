@@ -505,7 +505,8 @@ def smoothed(ctx, arr: dict[str, np.ndarray], valid, share: float) -> dict[str, 
 
 
 def realised(ctx, arr: dict[str, np.ndarray], valid, members) -> dict[str, np.ndarray]:
-    """The recorded path of ``members`` (B,) replaced by the motion a smooth timing follows:
+    """The recorded path of ``members`` (B,) replaced by the motion the smoothed optimum
+    (timing ``smooth``) follows:
     the path smoothed over MIN_JERK_SMOOTHING of its length, the curve whose derivatives
     :func:`~sgm.planner.rate.profile_timing` takes, with the monitor run again there. The
     postures, hand path and held torques reported are then those of the motion whose rates
@@ -529,9 +530,11 @@ def build_result(ctx, arr: dict[str, np.ndarray], state, compute_time_s: float) 
     strategy = np.where(valid, arr["strategy"], -1)
     if opt.smooth_share > 0 and not ctx.varying:  # a varying load was met at the planned hand
         arr = smoothed(ctx, arr, valid, opt.smooth_share)
+    # the smoothed optimum differentiates the path smoothed in joint-space length, the curve
+    # realised reports (the bell smooths in the hand's length, so it keeps its steps)
     planned_q = arr["q"]
-    timed = np.isin(ctx.mode, list(PROFILES))
-    if timed.any() and not ctx.varying:
+    timed = (ctx.mode == "smooth") & (not ctx.varying)
+    if timed.any():
         arr = realised(ctx, arr, valid, timed)
     timing = static_timing(
         arr["q"], arr["hand"], arr["ratio"].max(-1), valid, arr["tau"], opt.static_speed_m_s
@@ -545,7 +548,7 @@ def build_result(ctx, arr: dict[str, np.ndarray], state, compute_time_s: float) 
             if mode in PROFILES:
                 moving = profile_timing(
                     fig, path[0], arr["hand"], *path[1:], opt.peak_hand_speed_m_s,
-                    opt.peak_level, mode, planned=planned_q,
+                    opt.peak_level, mode, planned=planned_q if mode == "smooth" else None,
                 )  # fmt: skip
             else:
                 moving = dynamic_timing(fig, *path)
