@@ -83,6 +83,24 @@ def test_max_acceptable_load_brackets_reached_and_not_reached():
     assert sgm.plan(task.with_(load_N=hi), "M50").status[0] != "reached"
 
 
+def test_max_load_page_of_one_compared_load_draws_the_maxima():
+    """With one compared load, the sweep page shows each agent's maximum acceptable load as
+    a bar with its value (a ratio-against-load curve would be one point per agent)."""
+    import dataclasses
+
+    from pypdf import PdfReader
+
+    one = c.compare_agents(TASK, ["F50", "M50"], load_N=20.0)
+    ml = c.max_acceptable_load(one.task, one.agents, tol_N=4.0)
+    cmp = dataclasses.replace(one, max_load=ml)
+    titles = page_titles(cmp)
+    page = next(i for i, t in enumerate(titles) if "maximum acceptable load" in t.lower())
+    text = PdfReader(io.BytesIO(report_pdf(cmp))).pages[page].extract_text()
+    assert "Maximum acceptable load (cl 0.5)" in text
+    for x in ml.max_load_N:
+        assert f"{x:.1f} N" in text
+
+
 def test_xlsx_holds_the_csv_numbers(cmp):
     sheets = tables.xlsx_sheets(cmp, {"analyst": "Ann"})
     book = pd.read_excel(io.BytesIO(tables.xlsx_bytes(sheets)), sheet_name=None)

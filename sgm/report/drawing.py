@@ -23,6 +23,7 @@ __all__ = [
     "draw_comfort",
     "draw_distributions",
     "draw_keyframes",
+    "draw_max_load",
     "draw_overlay",
     "draw_ratio",
     "draw_sweep",
@@ -366,6 +367,33 @@ def draw_sweep(ax, cmp: Comparison) -> None:
     if cmp.max_load is not None:
         handles.append(Line2D([], [], ls=":", color="k", label="maximum acceptable load"))
     ax.legend(handles=handles, fontsize=8, loc="best")
+
+
+def draw_max_load(ax, cmp: Comparison) -> None:
+    """Per agent, a bar to the maximum acceptable load [N] (``cmp.max_load``: a scan, then a
+    bisection below the first failure), an x at the lightest load not reached above it, and
+    the compared load as a vertical line."""
+    ml = cmp.max_load
+    colours = agent_colours(cmp.n_agents)
+    rows = np.arange(len(ml))[::-1]  # the first agent on top
+    best = ml.max_load_N.fillna(0.0).to_numpy()
+    ax.barh(rows, best, color=colours, height=0.55)
+    failed = ml.failed_load_N.to_numpy()
+    ax.plot(failed, rows, "x", color="k", ms=7, mew=1.5, ls="", label="lightest load not reached")
+    for y, x, fail in zip(rows, best, failed, strict=True):
+        capped = np.isnan(fail)
+        # the value beyond the x (the bisection leaves the two within a newton or so)
+        ax.text(
+            x if capped else max(x, fail), y, f"   {'≥ ' if capped else ''}{x:.1f} N",
+            va="center", fontsize=8,
+        )  # fmt: skip
+    ax.axvline(float(cmp.loads_N[0]), color="0.4", ls="--", lw=1.0, label="compared load")
+    ax.set_yticks(rows, [str(a) for a in ml.agent])
+    ax.set_xlabel("load [N]")
+    ax.set_xlim(0, 1.2 * float(np.nanmax(np.r_[best, failed, cmp.loads_N[0]])))
+    ax.grid(True, axis="x", color="0.92", lw=0.6)
+    ax.set_axisbelow(True)
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, frameon=False)
 
 
 def draw_distributions(axes, cmp: Comparison) -> None:

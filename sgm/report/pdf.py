@@ -36,6 +36,7 @@ from .drawing import (
     draw_comfort,
     draw_distributions,
     draw_keyframes,
+    draw_max_load,
     draw_overlay,
     draw_ratio,
     draw_sweep,
@@ -587,10 +588,14 @@ def _capable_page(fig, cmp, pc, mr, rows: range, top: float = 0.92) -> None:
 
 def _sweep_page(fig, cmp) -> None:
     ax = fig.add_axes((0.1, 0.55, 0.82, 0.35))
-    draw_sweep(ax, cmp)
-    ax.set_title(
-        f"Highest held ratio against load (cl {float(cmp.result.comfort_level[0]):g})", fontsize=10
-    )
+    cl = float(cmp.result.comfort_level[0])
+    if len(cmp.loads_N) == 1 and cmp.max_load is not None:
+        # one load compared: a ratio-against-load curve would be one point per agent
+        draw_max_load(ax, cmp)
+        ax.set_title(f"Maximum acceptable load (cl {cl:g})", fontsize=10)
+    else:
+        draw_sweep(ax, cmp)
+        ax.set_title(f"Highest held ratio against load (cl {cl:g})", fontsize=10)
     table = sweep_frame(cmp).rename(
         columns={
             "max_swept_load_N": "heaviest swept load reached [N]",
