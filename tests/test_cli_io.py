@@ -236,13 +236,15 @@ def test_existing_outputs_need_force(result_dir, tmp_path):
         assert target.read_bytes() != b"old"
 
 
-def test_a_gif_plays_in_real_time(result_dir, tmp_path):
+@pytest.mark.parametrize("fps, delay_ms", [("15", 70), ("30", 30)])
+def test_a_gif_plays_in_real_time(result_dir, tmp_path, fps, delay_ms):
     """A GIF holds its frame delay in hundredths of a second: at --fps 15 the frames are 70 ms
-    apart (14.3 fps), not 60 ms (16.7 fps, 11 % fast), and together they last the motion."""
+    apart (14.3 fps), not 60 ms (16.7 fps, 11 % fast), at 30 fps 30 ms (not 20, 50 % fast),
+    and together they last the motion."""
     from PIL import Image
 
     gif = tmp_path / "m.gif"
-    r = CliRunner().invoke(main, ["animate", str(result_dir), "-o", str(gif), "--fps", "15"])
+    r = CliRunner().invoke(main, ["animate", str(result_dir), "-o", str(gif), "--fps", fps])
     assert r.exit_code == 0, r.output
     duration = json.loads((result_dir / "summary.json").read_text())["duration_s"]
     with Image.open(gif) as im:
@@ -251,5 +253,6 @@ def test_a_gif_plays_in_real_time(result_dir, tmp_path):
             im.seek(k)
             delays.append(im.info["duration"])
     # Pillow merges repeated frames (the figure at rest at the end) into one longer delay
-    assert all(d % 70 == 0 for d in delays) and 70 in delays
-    assert abs(0.001 * sum(delays) - 0.07 - duration) <= 0.07
+    assert all(d % delay_ms == 0 for d in delays) and delay_ms in delays
+    step = delay_ms / 1000
+    assert abs(0.001 * sum(delays) - step - duration) <= step

@@ -173,14 +173,19 @@ def load_record(result_dir: str | Path, spec: str | None = None, db=None) -> Pla
 
 
 def resampled(record: PlanRecord, rate_hz: float) -> PlanRecord:
-    """The record's motion at even times ``rate_hz`` apart [Hz], from its start to its end
-    (the last sample at or before it): a cubic Hermite curve through the planned postures
-    with the plan's own rates where the record has them, else a cubic spline. Either is
-    smooth to the second derivative the torques need, so that a motion differentiated
-    again, as a measured one is (``sgm assess``), gives about the plan's torques back; a
-    plan's own times are uneven (a step's duration follows its speed), and joining them by
-    straight lines put corners into the motion. The per-point fields (strategy, hand, load)
-    are taken from the point at or before each time."""
+    """The record's motion at even times ``rate_hz`` apart [Hz], from its start to its last
+    sample at or before its end (within 1/rate; even times are what a filter before
+    differentiation needs): a cubic Hermite curve through the planned postures with the
+    plan's own rates where the record has them, else a cubic spline. A plan's own times are
+    uneven (a step's duration follows its speed); joined by straight lines they put corners
+    into the motion. The Hermite curve's rates are continuous, its accelerations not quite
+    (they step at the planned points; for M50's middle-shelf lift by 0.4 rad/s² at the
+    median, 2.7 at most, against a peak of 12): differentiated again, unfiltered, it needs
+    0.79 of τmax where the plan needs 0.80. (A quintic curve through the plan's own
+    accelerations too needed 0.87: those come from the timing's gridded second differences,
+    and matched at every point they make the curve wave between.) The hand is the resampled
+    postures' (forward kinematics); the strategy and load are those of the point at or
+    before each time."""
     from scipy.interpolate import CubicHermiteSpline, CubicSpline
 
     t = np.asarray(record.t, dtype=float)
@@ -194,12 +199,15 @@ def resampled(record: PlanRecord, rate_hz: float) -> PlanRecord:
     else:
         q = CubicSpline(t[keep], record.q[keep])(times)
     at = np.clip(np.searchsorted(t, times + 1e-12, side="right") - 1, 0, len(t) - 1)
+    body = record.figure.body
+    qb = q[:, None, :] if body.batch_shape else q
+    hand = np.mean([point_position(body, qb, e) for e in record.figure.end_effectors], axis=0)
     return dataclasses.replace(
         record,
         t=times,
         q=q,
         strategy=record.strategy[at],
-        hand=record.hand[at],
+        hand=np.asarray(hand).reshape(len(times), 3),
         load_N=record.load_N[at],
         qdot=None,
     )

@@ -506,14 +506,21 @@ def smoothed(ctx, arr: dict[str, np.ndarray], valid, share: float) -> dict[str, 
 
 def realised(ctx, arr: dict[str, np.ndarray], valid, members) -> dict[str, np.ndarray]:
     """The recorded path of ``members`` (B,) replaced by the motion the smoothed optimum
-    (timing ``smooth``) follows:
-    the path smoothed over MIN_JERK_SMOOTHING of its length, the curve whose derivatives
-    :func:`~sgm.planner.rate.profile_timing` takes, with the monitor run again there. The
-    postures, hand path and held torques reported are then those of the motion whose rates
-    and torques are (within about half a degree of the planned steps): differentiated
-    again, an exported motion gives its own torques back."""
-    _, fields = _monitored(ctx, arr, smooth_path(arr["q"], valid, MIN_JERK_SMOOTHING))
-    return _take(arr, fields, members)
+    (timing ``smooth``) follows: the path smoothed over MIN_JERK_SMOOTHING of its length, the
+    curve whose derivatives :func:`~sgm.planner.rate.profile_timing` takes, with the monitor
+    run again there. The postures, hand path and held torques reported are then those of
+    the motion whose rates and torques are: differentiated again, an exported motion gives
+    its own torques back. As in :func:`smoothed`, a member whose smoothed postures would need
+    more than max(cl, its planned highest comfort) or lose balance keeps its steps (its
+    tangents are then those of a curve within a few degrees of them)."""
+    c, fields = _monitored(ctx, arr, smooth_path(arr["q"], valid, MIN_JERK_SMOOTHING))
+    planned_comfort = np.where(valid, arr["ratio"].max(-1), -np.inf).max(-1)
+    planned_margin = np.where(valid, arr["margin"], np.inf).min(-1)
+    comfort = np.where(valid, c.comfort.T, -np.inf).max(-1)
+    margin = np.where(valid, c.margin_m.T, np.inf).min(-1)
+    fine = comfort <= np.maximum(ctx.cl, planned_comfort) + 1e-6
+    fine &= margin >= np.minimum(planned_margin, reserve_m(ctx)) - 1e-6
+    return _take(arr, fields, members & fine)
 
 
 def build_result(ctx, arr: dict[str, np.ndarray], state, compute_time_s: float) -> PlanResult:

@@ -390,7 +390,7 @@ def draw_max_load(ax, cmp: Comparison) -> None:
     ax.axvline(float(cmp.loads_N[0]), color="0.4", ls="--", lw=1.0, label="compared load")
     ax.set_yticks(rows, [str(a) for a in ml.agent])
     ax.set_xlabel("load [N]")
-    ax.set_xlim(0, 1.2 * float(np.nanmax(np.r_[best, failed, cmp.loads_N[0]])))
+    ax.set_xlim(0, max(1.2 * float(np.nanmax(np.r_[best, failed, cmp.loads_N[0]])), 1.0))
     ax.grid(True, axis="x", color="0.92", lw=0.6)
     ax.set_axisbelow(True)
     ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.12), ncol=2, frameon=False)

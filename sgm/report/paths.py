@@ -373,8 +373,11 @@ def animate_path(
     if suffix == ".gif":
         # a GIF's frame delay is in hundredths of a second: take the nearest rate it can
         # hold, so that the motion plays in real time (15 fps would play at 16.7)
-        fps = 100.0 / max(round(100.0 / fps), 1)
-        writer = animation.PillowWriter(fps=fps)
+        cs = max(round(100.0 / fps), 1)
+        fps = 100.0 / cs
+        # the writer truncates 1000/fps to whole milliseconds (29.99 → 29, which Pillow then
+        # stores as 2 hundredths): a hair above the delay keeps it at cs hundredths
+        writer = animation.PillowWriter(fps=100.0 / (cs + 1e-7))
     elif suffix == ".mp4":
         if not animation.writers.is_available("ffmpeg"):
             raise RuntimeError(
