@@ -206,12 +206,12 @@ def export_bvh_cmd(result_dir, output, fps, spec, force, data_dir):
     Example:
       sgm plan lift-middle-shelf --agent M50 --out out && sgm export bvh out -o lift.bvh
     """
-    from sgm.io.results import export_bvh
+    from sgm.io.results import even_times, export_bvh
 
     refuse_existing(output, force, "-o")
     rec = _record(result_dir, spec, data_dir)
     export_bvh(rec, output, fps)
-    n = int((rec.t[-1] - rec.t[0]) * fps + 1e-9) + 1
+    n = len(even_times(rec.t, fps))
     click.echo(f"wrote {output} ({n} frames at {fps:g} fps, {len(rec.figure.joints)} joints)")
 
 
@@ -238,12 +238,12 @@ def export_mot_cmd(result_dir, output, rate_hz, spec, force, data_dir):
     Example:
       sgm plan lift-middle-shelf --agent M50 --out out && sgm export mot out -o lift.mot
     """
-    from sgm.io.results import export_mot, mot_columns, resampled
+    from sgm.io.results import even_times, export_mot, mot_columns
 
     refuse_existing(output, force, "-o")
     rec = _record(result_dir, spec, data_dir)
     export_mot(rec, output, rate_hz)
-    rows = len(resampled(rec, rate_hz).t)
+    rows = len(even_times(rec.t, rate_hz))
     click.echo(
         f"wrote {output} ({rows} rows at {rate_hz:g} Hz: time, {', '.join(mot_columns(rec))})"
     )

@@ -23,6 +23,7 @@ __all__ = [
     "MOT_COORDINATES",
     "MOT_RATE_HZ",
     "PlanRecord",
+    "even_times",
     "export_bvh",
     "export_mot",
     "load_record",
@@ -190,8 +191,7 @@ def resampled(record: PlanRecord, rate_hz: float) -> PlanRecord:
 
     t = np.asarray(record.t, dtype=float)
     keep = np.concatenate([[True], np.diff(t) > 1e-9])  # a step of no time adds no sample
-    duration = float(t[-1] - t[0])
-    times = t[0] + np.arange(int(np.floor(duration * rate_hz + 1e-9)) + 1) / rate_hz
+    times = even_times(t, rate_hz)
     if keep.sum() < 2:
         q = np.repeat(record.q[:1], len(times), axis=0)
     elif record.qdot is not None:
@@ -199,18 +199,18 @@ def resampled(record: PlanRecord, rate_hz: float) -> PlanRecord:
     else:
         q = CubicSpline(t[keep], record.q[keep])(times)
     at = np.clip(np.searchsorted(t, times + 1e-12, side="right") - 1, 0, len(t) - 1)
-    body = record.figure.body
-    qb = q[:, None, :] if body.batch_shape else q
-    hand = np.mean([point_position(body, qb, e) for e in record.figure.end_effectors], axis=0)
-    return dataclasses.replace(
-        record,
-        t=times,
-        q=q,
-        strategy=record.strategy[at],
-        hand=np.asarray(hand).reshape(len(times), 3),
-        load_N=record.load_N[at],
-        qdot=None,
+    even = dataclasses.replace(
+        record, t=times, q=q, strategy=record.strategy[at], load_N=record.load_N[at], qdot=None
     )
+    effectors = [list(record.figure.body.points).index(e) for e in record.figure.end_effectors]
+    return dataclasses.replace(even, hand=even.point_xyz()[:, effectors].mean(axis=1))
+
+
+def even_times(t: np.ndarray, rate_hz: float) -> np.ndarray:
+    """Times [s] ``rate_hz`` apart [Hz] from ``t[0]`` to the last at or before ``t[-1]``:
+    ``floor(duration·rate) + 1`` of them."""
+    duration = float(t[-1] - t[0])
+    return t[0] + np.arange(int(np.floor(duration * rate_hz + 1e-9)) + 1) / rate_hz
 
 
 def export_bvh(record: PlanRecord, path: str | Path, fps: float = 30.0) -> Path:

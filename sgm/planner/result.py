@@ -474,6 +474,19 @@ def _take(arr, fields, members) -> dict[str, np.ndarray]:
     return out
 
 
+def _keeps(ctx, arr: dict[str, np.ndarray], valid, c) -> np.ndarray:
+    """The members (B,) whose postures under the conditions ``c`` (S+1, B, ...) need no more
+    than max(cl, their planned highest comfort) and keep the centre of pressure inside the
+    functional base of support or no further out than planned: a smoothing of the recorded
+    path that :func:`smoothed` and :func:`realised` may take."""
+    planned_comfort = np.where(valid, arr["ratio"].max(-1), -np.inf).max(-1)
+    planned_margin = np.where(valid, arr["margin"], np.inf).min(-1)
+    comfort = np.where(valid, c.comfort.T, -np.inf).max(-1)
+    margin = np.where(valid, c.margin_m.T, np.inf).min(-1)
+    fits = comfort <= np.maximum(ctx.cl, planned_comfort) + 1e-6
+    return fits & (margin >= np.minimum(planned_margin, reserve_m(ctx)) - 1e-6)
+
+
 def smoothed(ctx, arr: dict[str, np.ndarray], valid, share: float) -> dict[str, np.ndarray]:
     """The recorded path with its joint angles smoothed over ``share`` of its length (the
     steps as keyframes of a smooth motion: :func:`~sgm.planner.path.smooth_path`), and the
@@ -488,15 +501,9 @@ def smoothed(ctx, arr: dict[str, np.ndarray], valid, share: float) -> dict[str, 
     """
     out = dict(arr)
     todo = np.ones(len(valid), dtype=bool)
-    planned_comfort = np.where(valid, arr["ratio"].max(-1), -np.inf).max(-1)
-    planned_margin = np.where(valid, arr["margin"], np.inf).min(-1)
     for part in (share, share / 2, share / 4):
         c, fields = _monitored(ctx, arr, smooth_path(arr["q"], valid, part))
-        comfort = np.where(valid, c.comfort.T, -np.inf).max(-1)
-        margin = np.where(valid, c.margin_m.T, np.inf).min(-1)
-        limit = np.maximum(ctx.cl, planned_comfort) + 1e-6
-        steady = margin >= np.minimum(planned_margin, reserve_m(ctx)) - 1e-6
-        fine = todo & (comfort <= limit) & steady
+        fine = todo & _keeps(ctx, arr, valid, c)
         out = _take(out, fields, fine)
         todo &= ~fine
         if not todo.any():
@@ -514,13 +521,7 @@ def realised(ctx, arr: dict[str, np.ndarray], valid, members) -> dict[str, np.nd
     more than max(cl, its planned highest comfort) or lose balance keeps its steps (its
     tangents are then those of a curve within a few degrees of them)."""
     c, fields = _monitored(ctx, arr, smooth_path(arr["q"], valid, MIN_JERK_SMOOTHING))
-    planned_comfort = np.where(valid, arr["ratio"].max(-1), -np.inf).max(-1)
-    planned_margin = np.where(valid, arr["margin"], np.inf).min(-1)
-    comfort = np.where(valid, c.comfort.T, -np.inf).max(-1)
-    margin = np.where(valid, c.margin_m.T, np.inf).min(-1)
-    fine = comfort <= np.maximum(ctx.cl, planned_comfort) + 1e-6
-    fine &= margin >= np.minimum(planned_margin, reserve_m(ctx)) - 1e-6
-    return _take(arr, fields, members & fine)
+    return _take(arr, fields, members & _keeps(ctx, arr, valid, c))
 
 
 def build_result(ctx, arr: dict[str, np.ndarray], state, compute_time_s: float) -> PlanResult:

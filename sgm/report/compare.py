@@ -356,7 +356,6 @@ def capable_frame(cmp: Comparison) -> pd.DataFrame:
     r = cmp.result
     valid = r.valid[..., None]
     max_ratio = np.where(valid, r.ratio, -np.inf).max(axis=1)
-    held = r.percent_capable if r.held_percent_capable is None else r.held_percent_capable
     b, n = max_ratio.shape
     return pd.DataFrame(
         {
@@ -366,7 +365,7 @@ def capable_frame(cmp: Comparison) -> pd.DataFrame:
             "joint": np.tile(r.joints, b),
             "max_ratio": max_ratio.ravel(),
             "min_percent_capable": _lowest(r.percent_capable, valid).ravel(),
-            "min_held_percent_capable": _lowest(held, valid).ravel(),
+            "min_held_percent_capable": _lowest(r._held_capable, valid).ravel(),
         }
     )
 
