@@ -430,6 +430,28 @@ _NUMERIC = {
 }
 
 
+def _named(db, head: str, spec: str) -> dict:
+    """The make_agent keywords of the agents sheet's row ``head`` (named ``spec``); the
+    paper1990 agent is refused while an edited curve leaves it stale (``Database.stale``)."""
+    if head == "paper1990" and db.stale:
+        raise AgentSpecError(
+            f"agent {spec!r}: refused, its stored multipliers no longer give Figure 2 of "
+            "the paper with these workbooks: " + "; ".join(str(p) for p in db.stale)
+        )
+    row = db.agents[head]
+    return {
+        "sex": row.sex,
+        "percentile": row.percentile,
+        "age": row.age_group,
+        "hand": row.hand,
+        "fatigue": row.fatigue,
+        "name": spec,
+        "multipliers": dict(row.multipliers),
+        "stature_percentile": row.stature_percentile,
+        "strength_percentile": row.strength_percentile,
+    }
+
+
 def agent_from_spec(spec: str, *, db: Database | None = None) -> Agent:
     """An agent from ``SEX:PERCENTILE[,key=value...]`` or ``NAME[,key=value...]``.
 
@@ -457,23 +479,7 @@ def agent_from_spec(spec: str, *, db: Database | None = None) -> Agent:
         kw.update(sex=SEX_WORDS[sex.lower()], percentile=percentile)
         kw["name"] = spec
     elif head in db.agents:
-        if head == "paper1990" and db.stale:
-            raise AgentSpecError(
-                f"agent {spec!r}: refused, its stored multipliers no longer give Figure 2 of "
-                "the paper with these workbooks: " + "; ".join(str(p) for p in db.stale)
-            )
-        row = db.agents[head]
-        kw.update(
-            sex=row.sex,
-            percentile=row.percentile,
-            age=row.age_group,
-            hand=row.hand,
-            fatigue=row.fatigue,
-            name=spec,
-            multipliers=dict(row.multipliers),
-            stature_percentile=row.stature_percentile,
-            strength_percentile=row.strength_percentile,
-        )
+        kw.update(_named(db, head, spec))
     else:
         raise AgentSpecError(
             f"agent {spec!r}: expected SEX:PERCENTILE (e.g. female:5) or a "

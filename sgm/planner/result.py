@@ -524,6 +524,37 @@ def realised(ctx, arr: dict[str, np.ndarray], valid, members) -> dict[str, np.nd
     return _take(arr, fields, members & _keeps(ctx, arr, valid, c))
 
 
+def _timing(ctx, arr: dict[str, np.ndarray], strategy, valid, planned_q):
+    """Each member's rate control by its mode (static, dynamic, or a smooth profile) along
+    the recorded path; ``planned_q`` is the path the ``smooth`` members' recorded postures
+    are the smoothing of (:func:`realised`)."""
+    fig, opt = ctx.fig, ctx.opt
+    timing = static_timing(
+        arr["q"], arr["hand"], arr["ratio"].max(-1), valid, arr["tau"], opt.static_speed_m_s
+    )
+    # a jerk's torques with the inertial terms may reach JERK_LEVEL·τmax, not cl·τmax (§7)
+    cl = np.where(strategy == JERK, JERK_LEVEL, ctx.cl[:, None])
+    path = (arr["q"], arr["load"], arr["seat"], arr["tmax"], cl, valid, arr["tau"])
+    for mode in ("dynamic", *PROFILES):
+        members = ctx.mode == mode
+        if not members.any():
+            continue
+        if mode in PROFILES:
+            moving = profile_timing(
+                fig, path[0], arr["hand"], *path[1:], opt.peak_hand_speed_m_s, opt.peak_level,
+                mode, planned=planned_q if mode == "smooth" else None,
+            )  # fmt: skip
+        else:
+            moving = dynamic_timing(fig, *path)
+        timing = type(timing)(
+            *(
+                np.where(members.reshape((-1,) + (1,) * (s.ndim - 1)), d, s)
+                for s, d in zip(timing, moving, strict=True)
+            )
+        )
+    return timing
+
+
 def build_result(ctx, arr: dict[str, np.ndarray], state, compute_time_s: float) -> PlanResult:
     """Time the recorded paths (rate control) and assemble the PlanResult.
 
@@ -544,28 +575,7 @@ def build_result(ctx, arr: dict[str, np.ndarray], state, compute_time_s: float) 
     timed = (ctx.mode == "smooth") & (not ctx.varying)
     if timed.any():
         arr = realised(ctx, arr, valid, timed)
-    timing = static_timing(
-        arr["q"], arr["hand"], arr["ratio"].max(-1), valid, arr["tau"], opt.static_speed_m_s
-    )
-    # a jerk's torques with the inertial terms may reach JERK_LEVEL·τmax, not cl·τmax (§7)
-    cl = np.where(strategy == JERK, JERK_LEVEL, ctx.cl[:, None])
-    path = (arr["q"], arr["load"], arr["seat"], arr["tmax"], cl, valid, arr["tau"])
-    for mode in ("dynamic", *PROFILES):
-        members = ctx.mode == mode
-        if members.any():
-            if mode in PROFILES:
-                moving = profile_timing(
-                    fig, path[0], arr["hand"], *path[1:], opt.peak_hand_speed_m_s,
-                    opt.peak_level, mode, planned=planned_q if mode == "smooth" else None,
-                )  # fmt: skip
-            else:
-                moving = dynamic_timing(fig, *path)
-            timing = type(timing)(
-                *(
-                    np.where(members.reshape((-1,) + (1,) * (s.ndim - 1)), d, s)
-                    for s, d in zip(timing, moving, strict=True)
-                )
-            )
+    timing = _timing(ctx, arr, strategy, valid, planned_q)
     tau = timing.tau
     strengths = JointStrengths(arr["tmax"], arr["mean"], arr["sd"], None, None)
     use = strength_use(fig, tau, strengths)
